@@ -1,18 +1,18 @@
 # UPPGlider, the vehicle of the seed paper ("CAD design and Identification of Hydrodynamic
 # Parameters of an Underwater Glider Vehicle"). Format: model/vehicles/README.md.
 # Every value is marked PAPER (with its table or section) or ASSUMED (with the reason).
-# Values are data: engineer B's fit of the paper's Section 5 run may change the ASSUMED ones.
+# Values marked FIT come from the fit of the paper's Section 5 run (tools/sim/fit_paper_scenario.py).
 name: uppglider
 
 hull:
   # ASSUMED: m_h = 15 kg (Table 1 "Dough", the total vehicle mass at neutral ballast) minus the
-  # moving mass (0.5 kg) and the trim mass (2.0 kg) below.
-  mass: {value: 11.5, unit: kg}  # FIT (tools/sim/fit_paper_scenario.py): 15 - 0.5 - 3.0 with the 3 kg trim lead
+  # moving mass and the trim mass below.
+  mass: {value: 8.5, unit: kg}  # FIT (tools/sim/fit_paper_scenario.py): 15 - 0.5 - 6.0
   # ASSUMED: solid cylinder of m_h, radius 0.077 m, length 0.9 m about the CB:
   # Jxx = m r^2 / 2, Jyy = Jzz = m (3 r^2 + l^2) / 12. The paper gives no hull inertia.
-  # Roll inertia with added mass is ~0.87 kg m^2 (< 1 kg m^2): with K_p = -174 the roll mode is stiff
-  # (RK4 needs dt <= 0.056 s at 0.5 m/s and dt <= 0.014 s at 1 m/s; model/vehicles/README.md).
-  inertia: {value: [0.0341, 0.7933, 0.7933], unit: kg m^2}  # FIT: the cylinder formula at m_h = 11.5 kg
+  # Roll inertia with added mass is ~0.86 kg m^2 (< 1 kg m^2): with K_p = -174 the roll mode is stiff
+  # (RK4 needs dt of a few hundredths of a second at 0.5-1 m/s; model/vehicles/README.md).
+  inertia: {value: [0.025198, 0.586349, 0.586349], unit: kg m^2}  # FIT: the cylinder formula at m_h = 8.5 kg
   length: {value: 0.90, unit: m}      # PAPER: Section 2 and Table 1 (90 cm)
   diameter: {value: 0.154, unit: m}   # PAPER: Section 2 and Table 1 (15.4 cm)
 
@@ -24,9 +24,12 @@ displaced_mass: {value: 15.0, unit: kg}
 nominal_density: {value: 1030.0, unit: kg/m^3}
 
 moving_mass:
-  # ASSUMED: 0.5 kg. Section 5 swings r_p over +-0.3 m; with a heavier mass that swing pitches the
-  # vehicle almost vertical (m_bar g 0.3 m against a pitch stiffness of ~1 N m/rad), so the mass is
-  # kept small enough for +-0.3 m to give glides rather than dives.
+  # ASSUMED: small, since Section 5 swings r_p over +-0.3 m: m_bar g 0.3 m must stay comparable with
+  # the pitch stiffness (~4 N m/rad from the trim lead) for that swing to give glides, not dives.
+  # FIT (tools/sim/fit_paper_scenario.py, docs/simulation.md): 0.5 kg, the runner-up of the grid
+  # (J = 1.51 against 1.20 for 0.25 kg, both meet every criterion), because with 0.25 kg the moving
+  # mass cannot trim a -30 deg glide inside its +-0.3 m travel (it needs r_p1 = 0.36 m), which the
+  # pitch controller will need.
   mass: {value: 0.5, unit: kg}
   # PAPER: Section 5 moves r_p between [0.3, 0, 0] and [-0.3, 0, 0]; the travel is set to exactly that.
   r_p1_min: {value: -0.30, unit: m}
@@ -42,13 +45,12 @@ moving_mass:
   deadband: {value: 0.0005, unit: m}                   # ASSUMED: 0.5 mm encoder/position deadband
 
 trim_mass:
-  # ASSUMED: 2 kg of fixed lead 5 cm below the CB (Section 2: roll stays small "due to the location
-  # of the CB and the CG"); roll and pitch stiffness with the moving mass:
-  # (0.5 * 0.02 + 2.0 * 0.05) g = 1.08 N m/rad.
-  # FIT (tools/sim/fit_paper_scenario.py, docs/simulation.md): 3 kg at 6 cm, stiffness
-  # (0.5 * 0.02 + 3.0 * 0.06) g = 1.86 N m/rad, the best of the grid for Section 5 (roll < 10 deg).
-  mass: {value: 3.0, unit: kg}
-  position: {value: [0.0, 0.0, 0.06], unit: m}
+  # ASSUMED: fixed lead low in the hull (Section 2: roll stays small "due to the location of the CB
+  # and the CG"). FIT (tools/sim/fit_paper_scenario.py, docs/simulation.md): 6 kg at 7 cm below the
+  # CB (inside the 7.7 cm hull radius), roll and pitch stiffness with the moving mass
+  # (0.5 * 0.02 + 6.0 * 0.07) g = 4.22 N m/rad, the best of the grid for Section 5.
+  mass: {value: 6.0, unit: kg}
+  position: {value: [0.0, 0.0, 0.07], unit: m}
 
 ballast:
   # ASSUMED: the tank sits 0.1 m ahead of the CB, so taking in water (m_b > 0) also pitches the
@@ -72,15 +74,20 @@ rudder:
   deadband: {value: 0.2, unit: deg}     # ASSUMED
 
 added_mass:
-  # PAPER: Table 3. Section 4 says "All measurements are made based on the center of buoyancy", so
-  # the values are taken as about the CB, although eq. 19's strip integrals run from the nose.
-  # (Moving them from the nose to a CB 0.45 m aft with the parallel-axis rule would make N_rdot
-  # positive: -7.84 + 0.45^2 * 60.5 > 0, so the nose reading is not self-consistent.)
+  # PAPER: Table 3, with its translational Y and Z exchanged (docs/identification.md, "Reproducing
+  # Table 3"): eq. 19 puts the finned strips m_af into "Y_vdot" and M_qdot, but a strip carrying the
+  # horizontal wings resists heave w and pitch q, not sway. The paper's axes are SolidWorks' (Y up), so
+  # its Y_vdot (-60.50, hull + wings) is our heave Z_wdot and its Z_wdot (-22.50, hull only) our sway
+  # Y_vdot. Checks: strip theory of Table 2's bare hull gives -22.6 kg in both cross directions, and
+  # glider-ident added-mass --convention physical reproduces the exchanged pair. K_pdot, M_qdot (hull +
+  # wings) and N_rdot (hull only) keep their meaning. Section 4 says "All measurements are made based
+  # on the center of buoyancy", so the values are taken as about the CB (eq. 19 integrates from the
+  # nose; moved from a mid-length CB with the parallel-axis rule they would stay negative too).
   reference: centre_of_buoyancy
   nose_to_cb: {value: 0.45, unit: m}   # ASSUMED: CB at mid-length (used only with reference: nose)
   X_udot: {value: -0.7738890384, unit: kg}
-  Y_vdot: {value: -60.49746284, unit: kg}
-  Z_wdot: {value: -22.49920646, unit: kg}
+  Y_vdot: {value: -22.49920646, unit: kg}   # PAPER: Table 3's Z_wdot (see above)
+  Z_wdot: {value: -60.49746284, unit: kg}   # PAPER: Table 3's Y_vdot (see above)
   K_pdot: {value: -0.8306898369, unit: kg m^2/rad}
   M_qdot: {value: -15.85575167, unit: kg m^2/rad}
   N_rdot: {value: -7.843744090, unit: kg m^2/rad}
@@ -102,17 +109,17 @@ hydro:
   K_q: {value: -117.804, unit: kg s/rad}
   K_MY: {value: 20.794, unit: kg/rad}
   K_r: {value: -41.2834, unit: kg s/rad}
-  # ASSUMED (Table 4 has no rudder terms): a 0.01 m^2 tail rudder, lift slope ~1 per rad
-  # (low aspect ratio): side force 1/2 rho A C_La = 5 kg/m/rad per V^2 towards port for delta_r > 0,
-  # at 0.5 m aft of the CB: yaw moment 2.5 kg/rad per V^2, positive (turns to starboard).
-  # FIT (tools/sim/fit_paper_scenario.py, docs/simulation.md): 500x weaker than that estimate, from
-  # the first fit, when the Munk moment was counted twice and the lateral mode was unstable (a
-  # physical rudder then spun and rolled the vehicle to 60-80 deg). With static_moments_include_munk
-  # the mode is stable, but neither this rudder nor a physical one at 0.5 m makes the yaw follow the
-  # rudder in Section 5 (Table 4's lateral neutral point K_MY / |K_beta| = 0.49 m aft is at the
-  # rudder; the yaw follows only for a side force >= ~0.52 m aft). Kept until that is decided.
-  K_SF_delta: {value: -0.01, unit: kg/m/rad}
-  K_N_delta: {value: 0.005, unit: kg/rad}
+  # ASSUMED (Table 4 has no rudder terms): a 0.01 m^2 tail rudder (10 cm x 10 cm, aspect ratio 1,
+  # Helmbold's lift slope 2 pi AR / (2 + sqrt(AR^2 + 4)) = 1.48 /rad): side force
+  # 1/2 rho A C_La = 7.62 kg/m/rad per V^2, towards port for delta_r > 0. It acts at its quarter
+  # chord 0.57 m aft of the CB: Table 2's profile (from which Table 3 was computed) is 1.067 m long
+  # with its volume centroid 0.521 m behind the nose, so the tail ends 0.546 m aft of the CB and a
+  # rudder hinged there has its quarter chord 0.025 m further aft. Yaw moment 0.57 * 7.62 =
+  # 4.34 kg/rad per V^2, positive (turns to starboard). The arm matters: Table 4's lateral neutral
+  # point K_MY / |K_beta| = 0.491 m aft is close behind it, and a rudder force at 0.50 m barely turns
+  # the vehicle. FIT (tools/sim/fit_paper_scenario.py): of 0.01, 0.015, 0.02 m^2, 0.01 m^2 fits best.
+  K_SF_delta: {value: -7.622, unit: kg/m/rad}
+  K_N_delta: {value: 4.34454, unit: kg/rad}
   # ASSUMED: no negative drag (see K_D).
   drag_coefficient_floor: {value: 0.0, unit: kg/m}
   # ASSUMED: eq. 21-22 exactly up to 30 deg of attack/sideslip, tapered to 0 at 90 deg beyond

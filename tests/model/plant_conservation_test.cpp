@@ -1,5 +1,6 @@
 // Conservation laws of the rigid body + fluid + internal masses (issue 3 acceptance):
 // hydrodynamics off, no free surface. These check the coupling terms of eq. 11, not numbers.
+#include <cstdio>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -85,33 +86,42 @@ TEST(Conservation, MomentaWithExternallyDrivenActuators) {
   EXPECT_LT((plant.angular_momentum_ned() - h0).norm(), 1e-7 * h0.norm());
 }
 
-double energy_drift(double dt, double duration) {
+struct EnergyDrift {
+  double worst = 0.0;  // J, largest |E(t) - E(0)|
+  double traded = 0.0; // J, largest kinetic energy reached (all of it came from potential energy)
+};
+
+EnergyDrift energy_drift(double dt, double duration) {
   const VehicleParams p = load("uppglider");
   Plant plant = make_plant(p, 9.81, dt);
   plant.set_state(tumbling_state(0.15, 0.3));  // heavy: it sinks and accelerates, energy is traded
   const double e0 = plant.kinetic_energy() + plant.potential_energy();
   const ActuatorCommands cmd = hold(plant.state());
   const int n = static_cast<int>(std::lround(duration / dt));
-  double worst = 0.0;
+  EnergyDrift d;
   for (int i = 0; i < n; ++i) {
     EXPECT_EQ(plant.step(dt, cmd), StepStatus::kOk);
-    worst = std::max(worst, std::abs(plant.kinetic_energy() + plant.potential_energy() - e0));
+    d.worst = std::max(d.worst, std::abs(plant.kinetic_energy() + plant.potential_energy() - e0));
+    d.traded = std::max(d.traded, plant.kinetic_energy());
   }
-  return worst;
+  return d;
 }
 
 TEST(Conservation, EnergyToIntegratorAccuracyShrinkingAsDt4) {
-  const double e_coarse = energy_drift(0.02, 20.0);
-  const double e_fine = energy_drift(0.01, 20.0);
-  // The vehicle sinks and tumbles (kinetic energy grows to tens of J); the energy error is tiny,
-  // and halving dt divides it by 2^4 (RK4's global order) to 2^5 (for oscillatory motion RK4's
-  // energy error per step is O(h^6): |R(i w h)|^2 = 1 - (w h)^6 / 72). A coupling error that is
-  // not conservative would leave a drift that does not shrink with dt.
-  EXPECT_LT(e_coarse, 1e-4);
-  EXPECT_GT(e_fine, 0.0);
-  const double ratio = e_coarse / e_fine;
-  EXPECT_GT(ratio, 12.0) << "coarse " << e_coarse << " fine " << e_fine;
-  EXPECT_LT(ratio, 34.0) << "coarse " << e_coarse << " fine " << e_fine;
+  const EnergyDrift coarse = energy_drift(0.02, 20.0);
+  const EnergyDrift fine = energy_drift(0.01, 20.0);
+  // The vehicle sinks and tumbles (kinetic energy grows to tens of J); the energy error is tiny
+  // against the energy traded, and halving dt divides it by 2^4 (RK4's global order) to 2^5 (for
+  // oscillatory motion RK4's energy error per step is O(h^6): |R(i w h)|^2 = 1 - (w h)^6 / 72). A
+  // coupling error that is not conservative would leave a drift that does not shrink with dt.
+  EXPECT_GT(coarse.traded, 10.0);
+  EXPECT_LT(coarse.worst, 1e-4 * coarse.traded);
+  EXPECT_GT(fine.worst, 0.0);
+  const double ratio = coarse.worst / fine.worst;
+  EXPECT_GT(ratio, 12.0) << "coarse " << coarse.worst << " fine " << fine.worst;
+  EXPECT_LT(ratio, 34.0) << "coarse " << coarse.worst << " fine " << fine.worst;
+  std::printf("energy drift over 20 s: dt 0.02 s %.3e J, dt 0.01 s %.3e J (ratio %.1f), kinetic energy up to %.1f J\n",
+              coarse.worst, fine.worst, ratio, coarse.traded);
 }
 
 }  // namespace

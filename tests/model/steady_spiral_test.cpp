@@ -16,26 +16,18 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-// The UPPGlider with a physical rudder estimate (a 0.01 m^2 rudder 0.5 m aft: side force
-// -5 kg/m/rad, yaw moment 2.5 kg/rad per V^2), independent of the weak rudder the vehicle file
-// carries from the Section 5 fit (docs/simulation.md).
+// The UPPGlider as its vehicle file has it: Table 4 with the Munk moment inside the static
+// moments (static_moments_include_munk), and a physical rudder (0.01 m^2, side force 0.57 m aft of
+// the CB, behind Table 4's lateral neutral point at 0.49 m: model/vehicles/uppglider.yaml).
 VehicleParams uppglider() {
-  VehicleParams p = load_vehicle_file(std::string(GLIDER_SOURCE_DIR) + "/model/vehicles/uppglider.yaml");
-  p.hydro.K_SF_delta = -5.0;
-  p.hydro.K_N_delta = 2.5;
-  return p;
+  return load_vehicle_file(std::string(GLIDER_SOURCE_DIR) + "/model/vehicles/uppglider.yaml");
 }
 
-// With the Munk moment counted on top of Table 4 (static_moments_include_munk = false), the Munk yaw
-// moment (M_11 - M_22) u v = -59.7 u v beats the weathercock moment K_MY beta V^2 = 20.8 beta V^2
-// and the straight glide diverges in yaw. With the vehicle file's setting (true) it is stable, but
-// its lateral neutral point (K_MY / |K_beta| = 0.49 m aft) sits at the rudder, so the turn follows
-// the bank, not the rudder (docs/simulation.md). The laws that need a vehicle whose turn follows
-// the rudder are checked on a variant whose weathercock moment (K_MY = 80 kg/rad) beats the Munk
-// moment counted explicitly.
-VehicleParams directionally_stable_uppglider() {
+// The other setting of the switch: the Munk moment of eq. 11 added on top of Table 4. With the
+// sway added mass of 22.5 kg its yaw part (M_11 - M_22) u v = -21.7 u v nearly cancels K_MY = 20.8,
+// so this vehicle is close to directionally neutral: the solver and the plant must agree on it too.
+VehicleParams munk_counted_twice_uppglider() {
   VehicleParams p = uppglider();
-  p.hydro.K_MY = 80.0;
   p.hydro.static_moments_include_munk = false;
   return p;
 }
@@ -52,8 +44,8 @@ Plant make_plant(const VehicleParams& p) {
 const SpiralControls kDive{0.02, 0.3, 20.0 * kDeg};
 
 TEST(SteadySpiral, EquilibriumIsAFixedPointWithOmegaAlongGravity) {
- for (const VehicleParams& p : std::vector<VehicleParams>{uppglider(), directionally_stable_uppglider()}) {
-  SCOPED_TRACE("K_MY " + std::to_string(p.hydro.K_MY));
+ for (const VehicleParams& p : std::vector<VehicleParams>{uppglider(), munk_counted_twice_uppglider()}) {
+  SCOPED_TRACE(p.hydro.static_moments_include_munk ? "Munk in Table 4" : "Munk counted twice");
   Plant plant = make_plant(p);
   const SteadySpiral sp = solve_steady_spiral(plant, kDive);
   EXPECT_LT(sp.residual, 1e-10);
@@ -76,7 +68,7 @@ TEST(SteadySpiral, EquilibriumIsAFixedPointWithOmegaAlongGravity) {
 
 // Starboard rudder turns to starboard; it banks the vehicle and the spiral descends.
 TEST(SteadySpiral, RudderToStarboardTurnsToStarboard) {
-  Plant plant = make_plant(directionally_stable_uppglider());
+  Plant plant = make_plant(uppglider());
   const SteadySpiral sp = solve_steady_spiral(plant, kDive);
   EXPECT_GT(sp.turn_rate, 0.0);
   EXPECT_GT(sp.vertical_speed, 0.0);
@@ -103,7 +95,7 @@ TEST(SteadySpiral, OppositeRudderMirrorsTheSpiral) {
 
 // With the rudder centred the spiral is the wings-level steady glide.
 TEST(SteadySpiral, ZeroRudderIsTheSteadyGlide) {
-  const VehicleParams p = directionally_stable_uppglider();
+  const VehicleParams p = uppglider();
   Plant plant = make_plant(p);
   SpiralControls c = kDive;
   c.delta_r = 0.0;
@@ -120,8 +112,8 @@ TEST(SteadySpiral, ZeroRudderIsTheSteadyGlide) {
 // Flown by the plant for one full turn, the path is the predicted helix: the horizontal track is
 // a circle of radius V_h / turn_rate, and it comes back to its start heading after 2 pi / rate.
 TEST(SteadySpiral, SimulatedPathIsTheHelix) {
- for (const VehicleParams& p : std::vector<VehicleParams>{uppglider(), directionally_stable_uppglider()}) {
-  SCOPED_TRACE("K_MY " + std::to_string(p.hydro.K_MY));
+ for (const VehicleParams& p : std::vector<VehicleParams>{uppglider(), munk_counted_twice_uppglider()}) {
+  SCOPED_TRACE(p.hydro.static_moments_include_munk ? "Munk in Table 4" : "Munk counted twice");
   Plant plant = make_plant(p);
   const SteadySpiral sp = solve_steady_spiral(plant, kDive);
   plant.set_state(steady_spiral_state(p, sp, Eigen::Vector3d(0, 0, 50.0), 0.0));
@@ -156,7 +148,7 @@ TEST(SteadySpiral, SimulatedPathIsTheHelix) {
 
 // Started on the wings-level glide with the rudder commanded over, the plant settles on the spiral.
 TEST(SteadySpiral, SimulationFromTheGlideSettlesOnTheSpiral) {
-  const VehicleParams p = directionally_stable_uppglider();
+  const VehicleParams p = uppglider();
   IntegratorSettings st;
   st.method = IntegratorMethod::kRk4;  // no step-size error at an equilibrium
   st.dt_max = 0.02;

@@ -66,10 +66,10 @@ TEST(VehicleFile, UppgliderHasThePapersNumbers) {
   EXPECT_DOUBLE_EQ(p.moving_mass.r_p1_min, -0.3);
   EXPECT_DOUBLE_EQ(p.pump.m_b_max, 0.5);
   EXPECT_DOUBLE_EQ(p.pump.m_b_min, -0.5);
-  // Table 3 (about the CB).
+  // Table 3 (about the CB), its Y and Z exchanged: the paper's Y axis is the vertical one.
   EXPECT_DOUBLE_EQ(p.added_mass.X_udot, -0.7738890384);
-  EXPECT_DOUBLE_EQ(p.added_mass.Y_vdot, -60.49746284);
-  EXPECT_DOUBLE_EQ(p.added_mass.Z_wdot, -22.49920646);
+  EXPECT_DOUBLE_EQ(p.added_mass.Y_vdot, -22.49920646);
+  EXPECT_DOUBLE_EQ(p.added_mass.Z_wdot, -60.49746284);
   EXPECT_DOUBLE_EQ(p.added_mass.K_pdot, -0.8306898369);
   EXPECT_DOUBLE_EQ(p.added_mass.M_qdot, -15.85575167);
   EXPECT_DOUBLE_EQ(p.added_mass.N_rdot, -7.843744090);
@@ -162,11 +162,12 @@ TEST_F(BadFile, NoseReferenceIsMovedToTheCb) {
   const VehicleParams p = parse_vehicle_yaml(t);
   EXPECT_EQ(p.added_mass.reference, AddedMassReference::kCentreOfBuoyancy);
   EXPECT_EQ(p.added_mass.reference_in_file, AddedMassReference::kNose);
-  EXPECT_NEAR(p.added_mass.M_qdot, -15.85575167 + 0.04 * 22.49920646, 1e-12);
-  EXPECT_NEAR(p.added_mass.N_rdot, -7.843744090 + 0.04 * 60.49746284, 1e-12);
-  // At 0.45 m the move makes N_rdot positive: refused.
-  expect_refused(edit(good_, "reference: centre_of_buoyancy", "reference: nose"), "added_mass.N_rdot",
-                 "out of range");
+  EXPECT_NEAR(p.added_mass.M_qdot, -15.85575167 + 0.04 * 60.49746284, 1e-12);
+  EXPECT_NEAR(p.added_mass.N_rdot, -7.843744090 + 0.04 * 22.49920646, 1e-12);
+  // At 0.6 m the move makes M_qdot positive (-15.86 + 0.36 * 60.5 > 0): refused.
+  std::string far = edit(good_, "reference: centre_of_buoyancy", "reference: nose");
+  far = edit_in(far, "added_mass", "nose_to_cb", "{value: 0.60, unit: m}");
+  expect_refused(far, "added_mass.M_qdot", "out of range");
 }
 
 TEST(VehicleFileLoad, UnreadableFileIsRefused) {

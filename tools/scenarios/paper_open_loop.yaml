@@ -6,11 +6,8 @@
 # 500 s from rest, x = y = z = 0, phi = theta = psi = 0, nu = 0.
 # Phase: heavy (m_b > 0) goes with the mass forward (nose down), so that both dive together; the
 # run starts with that half (the paper's order: r_p = [0.3,0,0] and m_b = 0.5 first).
-# Amplitude a = 0.1 m and the start depth come from tools/sim/fit_paper_scenario.py: see
-# docs/simulation.md ("The paper scenario"). That fit was made with the Munk moment counted twice,
-# when 0.3 m stood the vehicle on its nose. With hydro.static_moments_include_munk the paper's 0.3 m
-# glides (pitch -52 .. +57 deg), but the refit with a physical rudder did not make the yaw follow
-# the rudder, so this fit is kept for now.
+# Amplitude: the paper's a = 0.3 m. The vehicle's ASSUMED values and the start depth come from
+# tools/sim/fit_paper_scenario.py: see docs/simulation.md ("The paper scenario").
 name: paper_open_loop
 duration: 500.0
 step: 0.01
@@ -18,7 +15,7 @@ integrator: rk4
 output_interval: 0.1
 initial_state:
   # m NED: at rest 10 m down (FIT): the paper starts at z = 0, but then the climbs of the second half
-  # reach the surface and the hull breaks it; from 10 m the whole run stays submerged (10.0-29.0 m).
+  # reach the surface and the hull breaks it; from 10 m the whole run stays submerged (10.0-28.0 m).
   position: [0.0, 0.0, 10.0]
   euler_deg: [0.0, 0.0, 0.0]
   velocity_body: [0.0, 0.0, 0.0]
@@ -34,6 +31,6 @@ commands:
       - {t: 210.0, value: -20.0}
       - {t: 410.0, value: 0.0}
   r_p1:
-    square: {period: 60.0, high: 0.1, low: -0.1, first: high}   # a = 0.1 m (FIT, see above)
+    square: {period: 60.0, high: 0.3, low: -0.3, first: high}   # a = 0.3 m (paper Section 5)
   m_b:
     square: {period: 60.0, high: 0.5, low: -0.5, first: high}
