@@ -47,6 +47,8 @@ void Environment::set_current(const Eigen::Vector3d& c) { set_current_profile({{
 void Environment::set_current_profile(std::vector<CurrentSample> samples) {
   check_sorted(samples, "current");
   current_ = std::move(samples);
+  still_water_ = std::all_of(current_.begin(), current_.end(),
+                             [](const CurrentSample& c) { return c.current_ned.isZero(0.0); });
 }
 
 void Environment::set_temperature(double t) { set_temperature_profile({{0.0, t}}); }

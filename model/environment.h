@@ -40,6 +40,9 @@ class Environment {
 
   double density(double depth) const;                 // kg/m^3
   Eigen::Vector3d current(double depth) const;        // m/s NED
+  // True when the current is zero at every depth (every sample zero): then the velocity through
+  // the water is the body velocity and the plant skips rotating the current into the body frame.
+  bool still_water() const { return still_water_; }
   double temperature(double depth) const;             // deg C
   double gravity() const { return g_; }
   double surface_pressure() const { return p_surface_; }
@@ -57,6 +60,7 @@ class Environment {
  private:
   std::vector<DensitySample> density_{{0.0, 1025.0}};
   std::vector<CurrentSample> current_{{0.0, Eigen::Vector3d::Zero()}};
+  bool still_water_ = true;
   std::vector<TemperatureSample> temperature_{{0.0, 10.0}};
   double g_ = 9.81;
   double p_surface_ = 101325.0;

@@ -31,8 +31,12 @@ double angle_weight(double angle, double limit) {
   return 0.5 * (1.0 + std::cos(2.0 * kHalfPi * (ax - limit) / (kHalfPi - limit)));
 }
 
-HydroTerms hydro_terms(const FlowAngles& f, const Eigen::Vector3d& w, double delta_r,
-                       const HydroCoefficients& k, double scale) {
+namespace {
+
+// Eq. 21-22 term by term (hydro_terms); inline so that hydro_body_wrench, which runs four times per
+// RK4 step, keeps the terms in registers.
+inline HydroTerms terms(const FlowAngles& f, const Eigen::Vector3d& w, double delta_r, const HydroCoefficients& k,
+                        double scale) {
   const double V2 = f.V * f.V * scale;
   const double wa = angle_weight(f.alpha, k.angle_linear_limit);
   const double wb = angle_weight(f.beta, k.angle_linear_limit);
@@ -46,11 +50,18 @@ HydroTerms hydro_terms(const FlowAngles& f, const Eigen::Vector3d& w, double del
   t.drag = std::max(k.K_D0 + k.K_D * a * a, k.drag_coefficient_floor) * V2;
   t.side_force = (k.K_beta * b + w0 * k.K_SF_delta * delta_r) * V2;
   t.lift = (w0 * k.K_L0 + k.K_alpha * a) * V2;
-  t.damping = Eigen::Vector3d(k.K_p * w.x(), k.K_q * w.y(), k.K_r * w.z()) * V2;
+  t.damping = Eigen::Vector3d(k.K_p * w.x() * V2, k.K_q * w.y() * V2, k.K_r * w.z() * V2);
   t.roll = k.K_MR * b * V2 + t.damping.x();
   t.pitch = (w0 * k.K_M0 + k.K_M * a) * V2 + t.damping.y();
   t.yaw = (k.K_MY * b + w0 * k.K_N_delta * delta_r) * V2 + t.damping.z();
   return t;
+}
+
+}  // namespace
+
+HydroTerms hydro_terms(const FlowAngles& f, const Eigen::Vector3d& w, double delta_r,
+                       const HydroCoefficients& k, double scale) {
+  return terms(f, w, delta_r, k, scale);
 }
 
 Wrench flow_frame_wrench(const HydroTerms& t) {
@@ -62,27 +73,37 @@ Wrench flow_frame_wrench(const HydroTerms& t) {
 
 Wrench hydro_body_wrench(const Eigen::Vector3d& v_rel, const Eigen::Vector3d& omega, double delta_r,
                          const HydroCoefficients& k, double scale) {
-  const FlowAngles f = flow_angles(v_rel);
-  const HydroTerms t = hydro_terms(f, omega, delta_r, k, scale);
-  const Wrench wf = flow_frame_wrench(t);
+  // flow_angles, hydro_terms and flow_frame_wrench in one pass: the same V serves the angles and
+  // R_BW, and R_BW is applied element by element (no 3x3 matrix through memory).
+  const double u = v_rel.x(), v = v_rel.y(), w = v_rel.z();
+  FlowAngles f;
+  f.V = std::sqrt(u * u + v * v + w * w);
+  if (f.V < 1e-9) return Wrench{};  // no flow: every term of eq. 21-22 has a factor V^2 = 0
+  const double inv_V = 1.0 / f.V;
+  // alpha = atan(V3 / V1) as the paper writes it when the flow comes from ahead (atan costs half
+  // of atan2 here; the two differ by rounding only); atan2 for flow from the side or behind.
+  f.alpha = u > 0.0 ? std::atan(w / u) : std::atan2(w, u);
+  f.beta = std::asin(std::clamp(v * inv_V, -1.0, 1.0));
+  const HydroTerms t = terms(f, omega, delta_r, k, scale);
   // R_BW from the velocity components (no trigonometry): cos(a)cos(b) = u/V, sin(b) = v/V,
-  // sin(a)cos(b) = w/V, cos(b) = sqrt(u^2 + w^2)/V.
-  Eigen::Matrix3d R;
-  const double V = f.V;
-  const double h = std::sqrt(v_rel.x() * v_rel.x() + v_rel.z() * v_rel.z());
-  if (V < 1e-9) {
-    R.setIdentity();
-  } else if (h < 1e-12 * V) {
-    R = flow_to_body(f.alpha, f.beta);
+  // sin(a)cos(b) = w/V, cos(b) = sqrt(u^2 + w^2)/V. Straight up or down the flow angle alpha is
+  // undefined and atan2 has chosen one.
+  double ca, sa, cb, sb;
+  const double h = std::sqrt(u * u + w * w);
+  if (h < 1e-12 * f.V) {
+    ca = std::cos(f.alpha), sa = std::sin(f.alpha), cb = std::cos(f.beta), sb = std::sin(f.beta);
   } else {
-    const double ca = v_rel.x() / h, sa = v_rel.z() / h, cb = h / V, sb = v_rel.y() / V;
-    R << ca * cb, -ca * sb, -sa,
-         sb, cb, 0.0,
-         sa * cb, -sa * sb, ca;
+    const double inv_h = 1.0 / h;
+    ca = u * inv_h, sa = w * inv_h, cb = h * inv_V, sb = v * inv_V;
   }
+  // R_BW = [ca cb, -ca sb, -sa; sb, cb, 0; sa cb, -sa sb, ca] (flow_to_body) applied to
+  // F_w = (-D, SF, -L) and to the moment without the body-axis damping.
+  auto rotate = [&](double x, double y, double z) {
+    return Eigen::Vector3d(ca * cb * x - ca * sb * y - sa * z, sb * x + cb * y, sa * cb * x - sa * sb * y + ca * z);
+  };
   Wrench out;
-  out.force = R * wf.force;
-  out.moment = R * (wf.moment - t.damping) + t.damping;
+  out.force = rotate(-t.drag, t.side_force, -t.lift);
+  out.moment = rotate(t.roll - t.damping.x(), t.pitch - t.damping.y(), t.yaw - t.damping.z()) + t.damping;
   return out;
 }
 

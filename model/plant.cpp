@@ -23,6 +23,25 @@ Eigen::Matrix3d hat(const Eigen::Vector3d& a) {
   return m;
 }
 
+// Inertia of a unit point mass at r about the origin: |r|^2 I - r r^T = -r^ r^.
+Eigen::Matrix3d point_inertia(const Eigen::Vector3d& r) {
+  return r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+}
+
+// Inverse of a general 3x3 A by its adjugate: with rows a0, a1, a2 the columns of A^-1 det(A)
+// are a1 x a2, a2 x a0, a0 x a1. (No pivoting: A is the Schur complement of a positive-definite
+// mass matrix, itself positive definite.)
+Eigen::Matrix3d inverse3(const Eigen::Matrix3d& A) {
+  const Eigen::Vector3d a0 = A.row(0), a1 = A.row(1), a2 = A.row(2);
+  const Eigen::Vector3d c0 = a1.cross(a2), c1 = a2.cross(a0), c2 = a0.cross(a1);
+  const double inv_det = 1.0 / a0.dot(c0);
+  Eigen::Matrix3d inv;
+  inv.col(0) = c0 * inv_det;
+  inv.col(1) = c1 * inv_det;
+  inv.col(2) = c2 * inv_det;
+  return inv;
+}
+
 // Proportional approach with a deadband and a symmetric rate limit. Outside the deadband the
 // drive aims at its middle (|error| - deadband/2), so it enters the deadband in finite time and
 // then stands still (a drive that only approached the edge would creep for ever).
@@ -92,10 +111,10 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
   M_ = Eigen::Vector3d(params_.m_h - a.X_udot, params_.m_h - a.Y_vdot, params_.m_h - a.Z_wdot).asDiagonal();
   J_ = params_.J_h;
   J_.diagonal() -= Eigen::Vector3d(a.K_pdot, a.M_qdot, a.N_rdot);
-  Cw_ = params_.m_w * hat(params_.r_w);
-  Jw_ = params_.m_w * hat(params_.r_w) * hat(params_.r_w);
-  Sb_ = hat(params_.r_b);
-  Sb2_ = Sb_ * Sb_;
+  M_diag_ = M_.diagonal();
+  J_hw_ = J_ + params_.m_w * point_inertia(params_.r_w);
+  I_b_ = point_inertia(params_.r_b);
+  c_w_ = params_.m_w * params_.r_w;
   if (!(params_.nominal_density > 0.0) || !(params_.displaced_mass > 0.0) || !(params_.hull_diameter > 0.0))
     throw std::invalid_argument("Plant: displaced_mass, nominal_density and hull_diameter must be > 0");
   const auto& mm = params_.moving_mass;
@@ -142,23 +161,85 @@ Eigen::Matrix<double, 6, 6> Plant::mass_matrix(const State& s) const {
   return A;
 }
 
-void Plant::body_accelerations(const State& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,
+// The parts of the state eq. 1-11 read, viewed in place: no copy of the flat vector into a State.
+struct Plant::Motion {
+  double depth;    // z of the CB, m
+  double m_b;      // kg
+  double delta_r;  // rad
+  Eigen::Map<const Eigen::Vector3d> v, omega, r_p, r_p_dot;
+};
+
+struct Plant::MassProperties {
+  double m_s;              // m_bar + m_w + m_b, kg
+  Eigen::Vector3d Mt_inv;  // diagonal of (M + m_s I)^-1, 1/kg (M is diagonal)
+  Eigen::Vector3d c;       // first moment sum m_i r_i, kg m: the coupling block C = c^
+  Eigen::Matrix3d Jt;      // J - sum m_i r_i^ r_i^, kg m^2
+  Eigen::Matrix3d S_inv;   // inverse of the Schur complement S = Jt + C Mt^-1 C (solve_mass_matrix)
+};
+
+Plant::MassProperties Plant::mass_properties(const Eigen::Vector3d& r_p, double m_b) const {
+  // r_p and m_b move in most steps of a flight, so this is rebuilt on every call (a cache keyed on
+  // them missed most of the time). It depends on neither the forces nor the attitude, so it
+  // runs alongside the hydrodynamics and keeps the division for S^-1 off their path.
+  MassProperties mp;
+  mp.m_s = params_.m_bar + params_.m_w + m_b;
+  const Eigen::Vector3d& Md = M_diag_;
+  const Eigen::Vector3d d(1.0 / (Md.x() + mp.m_s), 1.0 / (Md.y() + mp.m_s), 1.0 / (Md.z() + mp.m_s));
+  const Eigen::Vector3d c = params_.m_bar * r_p + c_w_ + m_b * params_.r_b;
+  mp.Mt_inv = d;
+  mp.c = c;
+  // Jt = J_hw + m_bar point_inertia(r_p) + m_b I_b, entry by entry: element-wise matrix
+  // expressions here went through memory temporaries (store-forwarding stalls, 1/6 of the time).
+  const double rr = r_p.squaredNorm();
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i)
+      mp.Jt(i, j) = J_hw_(i, j) + params_.m_bar * ((i == j ? rr : 0.0) - r_p(i) * r_p(j)) + m_b * I_b_(i, j);
+  // S = Jt + c^ D c^ with D = diag(d), in closed form: (c^ D c^)_ii = -(d_j c_k^2 + d_k c_j^2),
+  // (c^ D c^)_ij = d_k c_i c_j for {i, j, k} a permutation of {0, 1, 2}.
+  Eigen::Matrix3d S = mp.Jt;
+  S(0, 0) -= d(1) * c(2) * c(2) + d(2) * c(1) * c(1);
+  S(1, 1) -= d(0) * c(2) * c(2) + d(2) * c(0) * c(0);
+  S(2, 2) -= d(0) * c(1) * c(1) + d(1) * c(0) * c(0);
+  const double s01 = d(2) * c(0) * c(1), s02 = d(1) * c(0) * c(2), s12 = d(0) * c(1) * c(2);
+  S(0, 1) += s01;
+  S(1, 0) += s01;
+  S(0, 2) += s02;
+  S(2, 0) += s02;
+  S(1, 2) += s12;
+  S(2, 1) += s12;
+  mp.S_inv = inverse3(S);
+  return mp;
+}
+
+void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,
                                Eigen::Vector3d& v_dot, Eigen::Vector3d& omega_dot) const {
-  const double g = env_.gravity();
-  const double z = s.position.z();
-  const Eigen::Vector3d g_b = g * R.transpose().col(2);  // g R^T k
+  const MassProperties mp = mass_properties(s.r_p, s.m_b);
+  const double z = s.depth;
+  const Eigen::Vector3d g_b = env_.gravity() * R.row(2).transpose();  // g R^T k
   const double frac = env_.submerged_fraction(z, params_.hull_diameter);
   const double rho_ratio = env_.density(z) / params_.nominal_density;
   const double m_buoy = params_.displaced_mass * rho_ratio * frac;
-  const Eigen::Vector3d& v = s.v;
-  const Eigen::Vector3d& w = s.omega;
-  const Eigen::Vector3d Mv = M_ * v;
+  const auto& v = s.v;
+  const auto& w = s.omega;
+  const Eigen::Vector3d Mv = M_diag_.cwiseProduct(v);
 
-  Eigen::Vector3d F = Mv.cross(w) + (params_.m_h - m_buoy) * g_b;
-  Eigen::Vector3d T = (J_ * w).cross(w) + Mv.cross(v);
+  // The point-mass sums of plant.h, summed over the masses first (eq. 11 in composite form):
+  //   sum m_i c_i            = m_s w x v + w x (w x c) + m_bar a_p,
+  //   sum m_i r_i x c_i      = c x (w x v) + w x (J_pts w) + m_bar r_p x a_p,
+  // with c = sum m_i r_i, J_pts = -sum m_i r_i^ r_i^ (so J + J_pts = Jt) and a_p = 2 w x r_p_dot
+  // + r_p_ddot the moving mass's motion relative to the hull (r_w, r_b are fixed). Hence
+  //   F = (Mt v) x w - w x (w x c) + (m_h + m_s - m_buoy) g_b - m_bar a_p + ...,
+  //   T = (Jt w) x w + (M v) x v + c x (g_b - w x v) - m_bar r_p x a_p + ...
+  // The same equations; one pass instead of three.
+  const Eigen::Vector3d a_p = 2.0 * w.cross(s.r_p_dot) + r_p_ddot;
+  Eigen::Vector3d F = (Mv + mp.m_s * v).cross(w) - w.cross(w.cross(mp.c)) +
+                      (params_.m_h + mp.m_s - m_buoy) * g_b - params_.m_bar * a_p;
+  Eigen::Vector3d T = (mp.Jt * w).cross(w) + Mv.cross(v) + mp.c.cross(g_b - w.cross(v)) -
+                      params_.m_bar * s.r_p.cross(a_p);
 
   if (switches_.hydrodynamics && frac > 0.0) {
-    const Eigen::Vector3d v_rel = v - R.transpose() * env_.current(z);
+    // Still water: v_rel = v without waiting for R (the hydrodynamics need not follow the attitude).
+    const Eigen::Vector3d v_rel = env_.still_water() ? Eigen::Vector3d(v) : Eigen::Vector3d(v - R.transpose() * env_.current(z));
     const Wrench h =
         plant_hydro_wrench(v_rel, w, s.delta_r, params_.hydro, params_.added_mass, rho_ratio * frac, frac);
     F += h.force;
@@ -168,59 +249,50 @@ void Plant::body_accelerations(const State& s, const Eigen::Matrix3d& R, const E
     // Wave-radiation stand-in: damps the vertical (NED) velocity while the hull crosses the surface.
     const double z_dot = R.row(2).dot(v);
     const double c = env_.surface_heave_damping() * 4.0 * frac * (1.0 - frac);
-    F += R.transpose().col(2) * (-c * z_dot);
+    F += R.row(2).transpose() * (-c * z_dot);
   }
-
-  const Eigen::Vector3d wxv = w.cross(v);
-  auto point_mass = [&](double m, const Eigen::Vector3d& r, const Eigen::Vector3d& r_dot,
-                        const Eigen::Vector3d& r_ddot) {
-    if (m == 0.0) return;
-    const Eigen::Vector3d c = wxv + w.cross(w.cross(r)) + 2.0 * w.cross(r_dot) + r_ddot - g_b;
-    F -= m * c;
-    T -= m * r.cross(c);
-  };
-  point_mass(params_.m_bar, s.r_p, s.r_p_dot, r_p_ddot);
-  point_mass(params_.m_w, params_.r_w, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-  point_mass(s.m_b, params_.r_b, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-
-  solve_mass_matrix(s, F, T, v_dot, omega_dot);
+  solve_mass_matrix(mp, F, T, v_dot, omega_dot);
 }
 
-void Plant::solve_mass_matrix(const State& s, const Eigen::Vector3d& F, const Eigen::Vector3d& T,
+void Plant::solve_mass_matrix(const MassProperties& mp, const Eigen::Vector3d& F, const Eigen::Vector3d& T,
                               Eigen::Vector3d& v_dot, Eigen::Vector3d& omega_dot) const {
-  // [Mt  -C] [v_dot]   [F]     Mt = M + m_s I (diagonal), C = sum m_i r_i^, Jt = J - sum m_i r_i^2.
-  // [C   Jt] [w_dot] = [T]  -> Schur complement on the rotation: (Jt + C Mt^-1 C) w_dot = T - C Mt^-1 F.
-  // The factors depend on r_p and m_b only: cached while they do not change (actuators holding).
-  MassCache& c = mass_cache_;
-  if (!c.valid || s.r_p != c.r_p || s.m_b != c.m_b) {
-    const double m_s = params_.m_bar + params_.m_w + s.m_b;
-    c.Mt_inv = (M_.diagonal().array() + m_s).inverse();
-    const Eigen::Vector3d& r = s.r_p;
-    const Eigen::Matrix3d Sp2 = r * r.transpose() - r.squaredNorm() * Eigen::Matrix3d::Identity();  // r^ r^
-    c.C = params_.m_bar * hat(r) + Cw_ + s.m_b * Sb_;
-    const Eigen::Matrix3d Jt = J_ - params_.m_bar * Sp2 - Jw_ - s.m_b * Sb2_;
-    c.CMi = c.C * c.Mt_inv.asDiagonal();
-    c.S_inv = (Jt + c.CMi * c.C).inverse();  // 3x3 closed-form inverse
-    c.r_p = s.r_p;
-    c.m_b = s.m_b;
-    c.valid = true;
-  }
-  omega_dot = c.S_inv * (T - c.CMi * F);
-  v_dot = c.Mt_inv.cwiseProduct(F + c.C * omega_dot);
+  // [Mt  -C] [v_dot]   [F]     Mt = M + m_s I (diagonal), C = c^, Jt = J - sum m_i r_i^2.
+  // [C   Jt] [w_dot] = [T]  -> v_dot = Mt^-1 (F + c x w_dot) from the first row, and in the
+  // second the Schur complement S w_dot = T - c x (Mt^-1 F), S = Jt + C Mt^-1 C.
+  const Eigen::Vector3d& d = mp.Mt_inv;
+  omega_dot = mp.S_inv * (T - mp.c.cross(d.cwiseProduct(F)));
+  v_dot = d.cwiseProduct(F + mp.c.cross(omega_dot));
 }
 
 void Plant::accelerations(const State& s, const Eigen::Vector3d& r_p_ddot, Eigen::Vector3d& v_dot,
                           Eigen::Vector3d& omega_dot) const {
-  body_accelerations(s, s.attitude.normalized().toRotationMatrix(), r_p_ddot, v_dot, omega_dot);
+  const Motion m{s.position.z(), s.m_b, s.delta_r, Eigen::Map<const Eigen::Vector3d>(s.v.data()),
+                 Eigen::Map<const Eigen::Vector3d>(s.omega.data()), Eigen::Map<const Eigen::Vector3d>(s.r_p.data()),
+                 Eigen::Map<const Eigen::Vector3d>(s.r_p_dot.data())};
+  body_accelerations(m, s.attitude.normalized().toRotationMatrix(), r_p_ddot, v_dot, omega_dot);
 }
 
 void Plant::derivative_impl(const StateVector& x, const ActuatorCommands& cmd, const ExternalRates* ext,
                             StateVector& xdot) const {
-  const State s = from_vector(x);
-  const Eigen::Matrix3d R = s.attitude.toRotationMatrix();
-  xdot.setZero();
+  // Works on the flat vector in place. The RK4 stages see a quaternion slightly off unit length:
+  // its direction q / |q| gives R and the attitude kinematics (as from_vector would).
+  double qw = x(kQuat), qx = x(kQuat + 1), qy = x(kQuat + 2), qz = x(kQuat + 3);
+  const double n2 = qw * qw + qx * qx + qy * qy + qz * qz;
+  if (n2 > 0.0) {
+    const double inv_n = 1.0 / std::sqrt(n2);
+    qw *= inv_n;
+    qx *= inv_n;
+    qy *= inv_n;
+    qz *= inv_n;
+  } else {
+    qw = 1.0;
+    qx = qy = qz = 0.0;
+  }
+  const Eigen::Matrix3d R = Eigen::Quaterniond(qw, qx, qy, qz).toRotationMatrix();
+  const Motion s{x(kPos + 2), x(kMb), x(kDr), Eigen::Map<const Eigen::Vector3d>(x.data() + kV),
+                 Eigen::Map<const Eigen::Vector3d>(x.data() + kOmega), Eigen::Map<const Eigen::Vector3d>(x.data() + kRp),
+                 Eigen::Map<const Eigen::Vector3d>(x.data() + kRpDot)};
   xdot.segment<3>(kPos) = R * s.v;
-  const double qw = s.attitude.w(), qx = s.attitude.x(), qy = s.attitude.y(), qz = s.attitude.z();
   const double p = s.omega.x(), q = s.omega.y(), r = s.omega.z();
   xdot(kQuat) = -0.5 * (qx * p + qy * q + qz * r);
   xdot(kQuat + 1) = 0.5 * (qw * p + qy * r - qz * q);
@@ -238,7 +310,7 @@ void Plant::derivative_impl(const StateVector& x, const ActuatorCommands& cmd, c
     const double v_des = servo_rate(target - s.r_p.x(), mm.position_gain, mm.deadband, mm.rate_max);
     r_p_ddot.x() = (v_des - s.r_p_dot.x()) / mm.velocity_time_constant;
     const auto& pu = params_.pump;
-    const double depth = std::max(0.0, s.position.z());
+    const double depth = std::max(0.0, s.depth);
     double rate = pu.rate_surface;
     if (pu.max_depth > 0.0) {
       const double f = std::min(1.0, depth / pu.max_depth);
@@ -365,7 +437,7 @@ StepStatus Plant::step_with_actuators(double dt, double r_p1, double m_b, double
     Eigen::Matrix<double, 6, 1> impulse;
     impulse << params_.m_bar * d_rp_dot, params_.m_bar * state_.r_p.cross(d_rp_dot);
     Eigen::Vector3d dv, dw;
-    solve_mass_matrix(state_, -impulse.head<3>(), -impulse.tail<3>(), dv, dw);
+    solve_mass_matrix(mass_properties(state_.r_p, state_.m_b), -impulse.head<3>(), -impulse.tail<3>(), dv, dw);
     state_.v += dv;
     state_.omega += dw;
   }

@@ -136,11 +136,17 @@ class Plant {
     double m_b_dot = 0.0;
     double delta_r_dot = 0.0;
   };
+  // The parts of the state the rigid-body equations read, viewed in place (flat vector or State).
+  struct Motion;
+  // Hull + fluid + internal masses at one (r_p, m_b): the blocks of the 6x6 mass matrix.
+  struct MassProperties;
   Eigen::Matrix<double, 6, 6> mass_matrix(const State& s) const;
-  void body_accelerations(const State& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,
+  MassProperties mass_properties(const Eigen::Vector3d& r_p, double m_b) const;
+  void body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,
                           Eigen::Vector3d& v_dot, Eigen::Vector3d& omega_dot) const;
-  void solve_mass_matrix(const State& s, const Eigen::Vector3d& F, const Eigen::Vector3d& T,
+  void solve_mass_matrix(const MassProperties& mp, const Eigen::Vector3d& F, const Eigen::Vector3d& T,
                          Eigen::Vector3d& v_dot, Eigen::Vector3d& omega_dot) const;
+  // x and xdot must be different vectors.
   void derivative_impl(const StateVector& x, const ActuatorCommands& cmd, const ExternalRates* ext,
                        StateVector& xdot) const;
   StepStatus check_dt(double dt) const;
@@ -151,21 +157,12 @@ class Plant {
   Environment env_;
   IntegratorSettings settings_;
   ModelSwitches switches_;
-  Eigen::Matrix3d M_;  // m_h I + M_f
-  Eigen::Matrix3d J_;  // J_h + J_f
-  Eigen::Matrix3d Cw_, Jw_, Sb_, Sb2_;  // trim-mass and ballast-position parts of the mass matrix
-  // Factors of the 6x6 mass matrix for the last (r_p, m_b): a cache, so a Plant must not be used
-  // from two threads at once (const methods included).
-  struct MassCache {
-    bool valid = false;
-    Eigen::Vector3d r_p = Eigen::Vector3d::Zero();
-    double m_b = 0.0;
-    Eigen::Vector3d Mt_inv = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    Eigen::Matrix3d CMi = Eigen::Matrix3d::Zero();
-    Eigen::Matrix3d S_inv = Eigen::Matrix3d::Zero();
-  };
-  mutable MassCache mass_cache_;
+  Eigen::Matrix3d M_;         // m_h I + M_f (diagonal)
+  Eigen::Vector3d M_diag_;    // its diagonal
+  Eigen::Matrix3d J_;         // J_h + J_f
+  Eigen::Matrix3d J_hw_;      // J plus the trim mass's point inertia -m_w r_w^ r_w^ (fixed)
+  Eigen::Matrix3d I_b_;       // -r_b^ r_b^: the ballast's point inertia per kg (fixed position)
+  Eigen::Vector3d c_w_;       // m_w r_w: the trim mass's first moment
   State state_;
   double t_ = 0.0;
   double h_adaptive_ = 0.0;
