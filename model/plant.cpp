@@ -28,17 +28,17 @@ Eigen::Matrix3d point_inertia(const Eigen::Vector3d& r) {
   return r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
 }
 
-// Inverse of a general 3x3 A by its adjugate: with rows a0, a1, a2 the columns of A^-1 det(A)
-// are a1 x a2, a2 x a0, a0 x a1. (No pivoting: A is the Schur complement of a positive-definite
-// mass matrix, itself positive definite.)
-Eigen::Matrix3d inverse3(const Eigen::Matrix3d& A) {
-  const Eigen::Vector3d a0 = A.row(0), a1 = A.row(1), a2 = A.row(2);
-  const Eigen::Vector3d c0 = a1.cross(a2), c1 = a2.cross(a0), c2 = a0.cross(a1);
-  const double inv_det = 1.0 / a0.dot(c0);
+// Inverse of a symmetric 3x3 S = [a b c; b d e; c e f] by its adjugate (itself symmetric):
+// six cofactors, det = a A + b B + c C. (No pivoting: S is the Schur complement of a
+// positive-definite mass matrix, itself positive definite.)
+Eigen::Matrix3d inverse_symmetric3(double a, double b, double c, double d, double e, double f) {
+  const double A = d * f - e * e, B = c * e - b * f, C = b * e - c * d;
+  const double D = a * f - c * c, E = b * c - a * e, F = a * d - b * b;
+  const double k = 1.0 / (a * A + b * B + c * C);
   Eigen::Matrix3d inv;
-  inv.col(0) = c0 * inv_det;
-  inv.col(1) = c1 * inv_det;
-  inv.col(2) = c2 * inv_det;
+  inv << A * k, B * k, C * k,
+         B * k, D * k, E * k,
+         C * k, E * k, F * k;
   return inv;
 }
 
@@ -109,7 +109,10 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
   if (a.reference != AddedMassReference::kCentreOfBuoyancy)
     throw std::invalid_argument("Plant: added mass must be given about the CB (use the vehicle-file loader)");
   M_ = Eigen::Vector3d(params_.m_h - a.X_udot, params_.m_h - a.Y_vdot, params_.m_h - a.Z_wdot).asDiagonal();
-  J_ = params_.J_h;
+  // An inertia tensor is symmetric; the vehicle loader accepts J_h symmetric to rounding. Its
+  // symmetric part (bit for bit J_h when J_h is symmetric) lets the mass-matrix solve use the
+  // symmetry of the Schur complement.
+  J_ = 0.5 * (params_.J_h + params_.J_h.transpose());
   J_.diagonal() -= Eigen::Vector3d(a.K_pdot, a.M_qdot, a.N_rdot);
   M_diag_ = M_.diagonal();
   J_hw_ = J_ + params_.m_w * point_inertia(params_.r_w);
@@ -173,7 +176,7 @@ struct Plant::MassProperties {
   double m_s;              // m_bar + m_w + m_b, kg
   Eigen::Vector3d Mt_inv;  // diagonal of (M + m_s I)^-1, 1/kg (M is diagonal)
   Eigen::Vector3d c;       // first moment sum m_i r_i, kg m: the coupling block C = c^
-  Eigen::Matrix3d Jt;      // J - sum m_i r_i^ r_i^, kg m^2
+  Eigen::Matrix3d Jt;      // J - sum m_i r_i^ r_i^, kg m^2 (symmetric)
   Eigen::Matrix3d S_inv;   // inverse of the Schur complement S = Jt + C Mt^-1 C (solve_mass_matrix)
 };
 
@@ -182,32 +185,27 @@ Plant::MassProperties Plant::mass_properties(const Eigen::Vector3d& r_p, double 
   // them missed most of the time). It depends on neither the forces nor the attitude, so it
   // runs alongside the hydrodynamics and keeps the division for S^-1 off their path.
   MassProperties mp;
-  mp.m_s = params_.m_bar + params_.m_w + m_b;
+  const double m_bar = params_.m_bar;
+  mp.m_s = m_bar + params_.m_w + m_b;
   const Eigen::Vector3d& Md = M_diag_;
   const Eigen::Vector3d d(1.0 / (Md.x() + mp.m_s), 1.0 / (Md.y() + mp.m_s), 1.0 / (Md.z() + mp.m_s));
-  const Eigen::Vector3d c = params_.m_bar * r_p + c_w_ + m_b * params_.r_b;
+  const Eigen::Vector3d c = m_bar * r_p + c_w_ + m_b * params_.r_b;
   mp.Mt_inv = d;
   mp.c = c;
-  // Jt = J_hw + m_bar point_inertia(r_p) + m_b I_b, entry by entry: element-wise matrix
-  // expressions here went through memory temporaries (store-forwarding stalls, 1/6 of the time).
+  // S = Jt + c^ D c^ (D = diag(d)), upper triangle, with
+  //   Jt = J_hw + m_bar (|r_p|^2 I - r_p r_p^T) + m_b I_b        (point_inertia),
+  //   (c^ D c^)_ii = -(d_j c_k^2 + d_k c_j^2), (c^ D c^)_ij = d_k c_i c_j  ({i,j,k} = {0,1,2}).
   const double rr = r_p.squaredNorm();
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i)
-      mp.Jt(i, j) = J_hw_(i, j) + params_.m_bar * ((i == j ? rr : 0.0) - r_p(i) * r_p(j)) + m_b * I_b_(i, j);
-  // S = Jt + c^ D c^ with D = diag(d), in closed form: (c^ D c^)_ii = -(d_j c_k^2 + d_k c_j^2),
-  // (c^ D c^)_ij = d_k c_i c_j for {i, j, k} a permutation of {0, 1, 2}.
-  Eigen::Matrix3d S = mp.Jt;
-  S(0, 0) -= d(1) * c(2) * c(2) + d(2) * c(1) * c(1);
-  S(1, 1) -= d(0) * c(2) * c(2) + d(2) * c(0) * c(0);
-  S(2, 2) -= d(0) * c(1) * c(1) + d(1) * c(0) * c(0);
-  const double s01 = d(2) * c(0) * c(1), s02 = d(1) * c(0) * c(2), s12 = d(0) * c(1) * c(2);
-  S(0, 1) += s01;
-  S(1, 0) += s01;
-  S(0, 2) += s02;
-  S(2, 0) += s02;
-  S(1, 2) += s12;
-  S(2, 1) += s12;
-  mp.S_inv = inverse3(S);
+  auto jt = [&](int i, int j) {
+    return J_hw_(i, j) + m_bar * ((i == j ? rr : 0.0) - r_p(i) * r_p(j)) + m_b * I_b_(i, j);
+  };
+  const double j00 = jt(0, 0), j11 = jt(1, 1), j22 = jt(2, 2), j01 = jt(0, 1), j02 = jt(0, 2), j12 = jt(1, 2);
+  mp.Jt << j00, j01, j02,
+           j01, j11, j12,
+           j02, j12, j22;
+  mp.S_inv = inverse_symmetric3(j00 - (d(1) * c(2) * c(2) + d(2) * c(1) * c(1)), j01 + d(2) * c(0) * c(1),
+                                j02 + d(1) * c(0) * c(2), j11 - (d(0) * c(2) * c(2) + d(2) * c(0) * c(0)),
+                                j12 + d(0) * c(1) * c(2), j22 - (d(0) * c(1) * c(1) + d(1) * c(0) * c(0)));
   return mp;
 }
 
@@ -372,9 +370,10 @@ StepStatus Plant::check_dt(double dt) const {
   if (settings_.method != IntegratorMethod::kRk4) return StepStatus::kOk;
   if (dt > settings_.dt_max * (1.0 + 1e-12)) return StepStatus::kUnstableStep;
   // Above the configured speed the damping rates grow (at most) with V^2.
-  const Eigen::Vector3d v_rel = state_.v - state_.attitude.toRotationMatrix().transpose() *
-                                               env_.current(state_.position.z());
-  const double V = v_rel.norm();
+  const double V = env_.still_water() ? state_.v.norm()
+                                      : (state_.v - state_.attitude.toRotationMatrix().transpose() *
+                                                        env_.current(state_.position.z()))
+                                            .norm();
   if (V > settings_.max_speed) {
     const double ratio = settings_.max_speed / V;
     if (dt > stable_dt_at_max_speed_ * ratio * ratio) return StepStatus::kUnstableStep;
@@ -384,7 +383,6 @@ StepStatus Plant::check_dt(double dt) const {
 
 StepStatus Plant::integrate(double dt, const ActuatorCommands& cmd, const ExternalRates* ext) {
   StateVector x = to_vector(state_);
-  const StateVector x0 = x;
   auto f = [this, &cmd, ext](double, const StateVector& xi, StateVector& xd) {
     derivative_impl(xi, cmd, ext, xd);
   };
@@ -395,10 +393,7 @@ StepStatus Plant::integrate(double dt, const ActuatorCommands& cmd, const Extern
     const AdaptiveResult res = dopri45_integrate(f, t_, x, dt, h_adaptive_, settings_.adaptive);
     if (!res.ok) status = StepStatus::kIntegratorFailed;
   }
-  if (!x.allFinite()) {
-    state_ = from_vector(x0);
-    return StepStatus::kNonFinite;
-  }
+  if (!x.allFinite()) return StepStatus::kNonFinite;  // state_ still holds the value before the step
   if (status != StepStatus::kOk) return status;
   state_ = from_vector(x);
   clamp_actuators(state_);
