@@ -25,6 +25,10 @@
 // the surface a heave damping (Environment::set_surface_heave_damping) stands in for wave radiation.
 // Eq. 21-22 use the velocity relative to the water (the current at the CB depth).
 // Attitude is a unit quaternion, renormalised after every step.
+// model/plant.cpp evaluates the point-mass sums above summed over the masses first (first moment
+// c = sum m_i r_i, linear impulse P = (M + m_s I) v + omega x c) and solves the 6x6 system through
+// its 3x3 Schur complement in closed form: the same equations in fewer operations. Const methods
+// keep no mutable state.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
