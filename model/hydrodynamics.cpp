@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/fast_atan2.h"
+
 namespace glider::model {
 
 FlowAngles flow_angles(const Eigen::Vector3d& v) {
   FlowAngles f;
   f.V = v.norm();
   if (f.V < 1e-9) return FlowAngles{};
-  f.alpha = std::atan2(v.z(), v.x());
+  f.alpha = fast_atan2(v.z(), v.x());  // alpha = atan(V3 / V1) for flow from ahead, as the paper writes
   f.beta = std::asin(std::clamp(v.y() / f.V, -1.0, 1.0));
   return f;
 }
@@ -73,17 +75,12 @@ Wrench flow_frame_wrench(const HydroTerms& t) {
 
 Wrench hydro_body_wrench(const Eigen::Vector3d& v_rel, const Eigen::Vector3d& omega, double delta_r,
                          const HydroCoefficients& k, double scale) {
-  // flow_angles, hydro_terms and flow_frame_wrench in one pass: the same V serves the angles and
-  // R_BW, and R_BW is applied element by element (no 3x3 matrix through memory).
+  // hydro_terms and flow_frame_wrench in one pass: the V of flow_angles also serves R_BW, and R_BW
+  // is applied element by element (no 3x3 matrix through memory).
   const double u = v_rel.x(), v = v_rel.y(), w = v_rel.z();
-  FlowAngles f;
-  f.V = std::sqrt(u * u + v * v + w * w);
+  const FlowAngles f = flow_angles(v_rel);
   if (f.V < 1e-9) return Wrench{};  // no flow: every term of eq. 21-22 has a factor V^2 = 0
   const double inv_V = 1.0 / f.V;
-  // alpha = atan(V3 / V1) as the paper writes it when the flow comes from ahead (atan costs half
-  // of atan2 here; the two differ by rounding only); atan2 for flow from the side or behind.
-  f.alpha = u > 0.0 ? std::atan(w / u) : std::atan2(w, u);
-  f.beta = std::asin(std::clamp(v * inv_V, -1.0, 1.0));
   const HydroTerms t = terms(f, omega, delta_r, k, scale);
   // R_BW from the velocity components (no trigonometry): cos(a)cos(b) = u/V, sin(b) = v/V,
   // sin(a)cos(b) = w/V, cos(b) = sqrt(u^2 + w^2)/V. Straight up or down the flow angle alpha is

@@ -152,18 +152,6 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
   last_cmd_ = {state_.r_p.x(), state_.m_b, state_.delta_r};
 }
 
-Eigen::Matrix<double, 6, 6> Plant::mass_matrix(const State& s) const {
-  const double m_bar = params_.m_bar, m_w = params_.m_w, m_b = s.m_b;
-  const Eigen::Matrix3d Sp = hat(s.r_p), Sw = hat(params_.r_w), Sb = hat(params_.r_b);
-  const Eigen::Matrix3d C = m_bar * Sp + m_w * Sw + m_b * Sb;
-  Eigen::Matrix<double, 6, 6> A;
-  A.topLeftCorner<3, 3>() = M_ + (m_bar + m_w + m_b) * Eigen::Matrix3d::Identity();
-  A.topRightCorner<3, 3>() = -C;
-  A.bottomLeftCorner<3, 3>() = C;
-  A.bottomRightCorner<3, 3>() = J_ - (m_bar * Sp * Sp + m_w * Sw * Sw + m_b * Sb * Sb);
-  return A;
-}
-
 // The parts of the state eq. 1-11 read, viewed in place: no copy of the flat vector into a State.
 struct Plant::Motion {
   double depth;    // z of the CB, m
@@ -207,6 +195,17 @@ Plant::MassProperties Plant::mass_properties(const Eigen::Vector3d& r_p, double 
                                 j02 + d(1) * c(0) * c(2), j11 - (d(0) * c(2) * c(2) + d(2) * c(0) * c(0)),
                                 j12 + d(0) * c(1) * c(2), j22 - (d(0) * c(1) * c(1) + d(1) * c(0) * c(0)));
   return mp;
+}
+
+Eigen::Matrix<double, 6, 6> Plant::mass_matrix(const State& s) const {
+  // The 6x6 matrix the solve works with, assembled from the same blocks (mass_properties).
+  const MassProperties mp = mass_properties(s.r_p, s.m_b);
+  Eigen::Matrix<double, 6, 6> A;
+  A.topLeftCorner<3, 3>() = (M_diag_.array() + mp.m_s).matrix().asDiagonal();
+  A.topRightCorner<3, 3>() = -hat(mp.c);
+  A.bottomLeftCorner<3, 3>() = hat(mp.c);
+  A.bottomRightCorner<3, 3>() = mp.Jt;
+  return A;
 }
 
 void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,

@@ -3,21 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/fast_atan2.h"
+
 namespace glider::model {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// atan2 through atan: the run loops convert the attitude every step, and glibc's atan2 costs about
-// twice atan (22 vs 10 ns on the 2-core bench machine). Equal to atan2 to rounding, also in the
-// signs of zero; x = 0 and NaN go to atan2 itself.
-double atan2_by_atan(double y, double x) {
-  if (x > 0.0) return std::atan(y / x);
-  if (x < 0.0) return std::signbit(y) ? std::atan(y / x) - kPi : std::atan(y / x) + kPi;
-  return std::atan2(y, x);
-}
-
-}  // namespace
 
 Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q_in) {
   const Eigen::Quaterniond q = q_in.normalized();
@@ -31,8 +19,8 @@ Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q_in) {
     const Eigen::Matrix3d R = q.toRotationMatrix();
     psi = std::atan2(-R(0, 1), R(1, 1));
   } else {
-    phi = atan2_by_atan(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-    psi = atan2_by_atan(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+    phi = fast_atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+    psi = fast_atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
   }
   return {phi, theta, psi};
 }
