@@ -7,14 +7,22 @@
 
 namespace glider::model {
 
-FlowAngles flow_angles(const Eigen::Vector3d& v) {
+namespace {
+
+// The flow angles of the paper (section 4.2); inline so that hydro_body_wrench, four times per RK4
+// step, keeps them in registers.
+inline FlowAngles angles(const Eigen::Vector3d& v) {
   FlowAngles f;
-  f.V = v.norm();
+  f.V = std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z());
   if (f.V < 1e-9) return FlowAngles{};
   f.alpha = fast_atan2(v.z(), v.x());  // alpha = atan(V3 / V1) for flow from ahead, as the paper writes
-  f.beta = std::asin(std::clamp(v.y() / f.V, -1.0, 1.0));
+  f.beta = std::asin(std::clamp(v.y() * (1.0 / f.V), -1.0, 1.0));
   return f;
 }
+
+}  // namespace
+
+FlowAngles flow_angles(const Eigen::Vector3d& v) { return angles(v); }
 
 Eigen::Matrix3d flow_to_body(double alpha, double beta) {
   const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
@@ -78,7 +86,7 @@ Wrench hydro_body_wrench(const Eigen::Vector3d& v_rel, const Eigen::Vector3d& om
   // hydro_terms and flow_frame_wrench in one pass: the V of flow_angles also serves R_BW, and R_BW
   // is applied element by element (no 3x3 matrix through memory).
   const double u = v_rel.x(), v = v_rel.y(), w = v_rel.z();
-  const FlowAngles f = flow_angles(v_rel);
+  const FlowAngles f = angles(v_rel);
   if (f.V < 1e-9) return Wrench{};  // no flow: every term of eq. 21-22 has a factor V^2 = 0
   const double inv_V = 1.0 / f.V;
   const HydroTerms t = terms(f, omega, delta_r, k, scale);
