@@ -1,7 +1,8 @@
 # tests/ mirrors the layers: tests/<layer>/*_test.cpp, one GoogleTest binary each.
 glider_tests(model LINKS glider_model)
 glider_tests(drivers LINKS glider_drivers)
-glider_tests(estimator LINKS glider_estimator)
+# Estimator tests may run the sensor emulators and drivers (scripted HIL of the sensor half).
+glider_tests(estimator LINKS glider_estimator glider_drivers)
 glider_tests(controller LINKS glider_controller)
 glider_tests(firmware LINKS glider_firmware)
 glider_tests(tools LINKS glider_model glider_msgs)
@@ -15,7 +16,8 @@ if(GLIDER_BUILD_BENCHMARKS)
   foreach(src ${benches})
     get_filename_component(stem ${src} NAME_WE)
     add_executable(${stem} ${src})
-    target_link_libraries(${stem} PRIVATE glider_model glider_drivers benchmark::benchmark glider_warnings)
+    target_link_libraries(${stem} PRIVATE glider_model glider_drivers glider_estimator glider_controller
+      benchmark::benchmark glider_warnings)
     target_compile_definitions(${stem} PRIVATE GLIDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()
