@@ -94,6 +94,9 @@ struct EstimatorHealth {
   bool covariance_bound_exceeded = false;
   bool nis_high = false;
   std::uint32_t skipped_updates = 0;  // innovation variance not positive (since start)
+  std::uint32_t late_samples = 0;     // older than the fusion horizon: dropped, never fused as new
+  std::uint32_t buffer_overflows = 0; // sample buffers full: dropped
+  std::uint32_t invalid_samples = 0;  // marked invalid by the runtime: not used
 };
 
 struct EstimatorConfig;  // estimator/estimator_config.h: noises, gates, bounds, declination, ...

@@ -1,0 +1,457 @@
+#include "estimator/ekf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "estimator/measurement_models.h"
+#include "model/state.h"
+
+namespace glider::estimator {
+namespace {
+
+constexpr std::uint32_t bit(EstimatorSensor s) { return 1u << static_cast<int>(s); }
+constexpr std::size_t idx(EstimatorSensor s) { return static_cast<std::size_t>(s); }
+std::int64_t to_us(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
+
+const EstimatorConfig& validated(const EstimatorConfig& c) {
+  c.validate();
+  return c;
+}
+
+}  // namespace
+
+Ekf::Ekf(const model::VehicleParams& vehicle, const EstimatorConfig& config)
+    : cfg_(validated(config)), process_(vehicle, cfg_) {
+  auto set = [&](int i, int n, double sigma) {
+    for (int k = 0; k < n; ++k) var_max_[static_cast<std::size_t>(i + k)] = sigma * sigma;
+  };
+  set(kIdxP, 3, cfg_.max_position_sigma);
+  set(kIdxTh, 3, cfg_.max_attitude_sigma);
+  set(kIdxV, 3, cfg_.max_velocity_sigma);
+  set(kIdxBg, 3, cfg_.max_gyro_bias_sigma);
+  set(kIdxBa, 3, cfg_.max_accel_bias_sigma);
+  set(kIdxC, 2, cfg_.max_current_sigma);
+  set(kIdxMb, 1, cfg_.max_buoyancy_sigma);
+  reset();
+}
+
+void Ekf::reset() {
+  initialised_ = false;
+  x_ = NavState{};
+  P_.setIdentity();
+  t_ = 0;
+  gyro_held_.setZero();
+  J_valid_ = false;
+  imu_.clear();
+  pressure_.clear();
+  gps_.clear();
+  monitors_ = {};
+  act_ = {};
+  act_utime_ = 0;
+  have_act_ = false;
+  have_imu_ = have_mag_ = have_pressure_ = have_gps_ = false;
+  est_ = Estimate{};
+  est_.n_states = kN;
+  health_ = EstimatorHealth{};
+}
+
+ProcessInput Ekf::input(const ActuatorSnapshot& a) const {
+  ProcessInput u;
+  u.gyro = gyro_held_;
+  u.gyro_ok = !monitors_[idx(EstimatorSensor::kGyro)].faulty() && have_imu_;
+  u.r_p1 = a.r_p1;
+  u.r_p1_dot = a.r_p1_dot;
+  u.m_b = a.m_b;
+  u.delta_r = a.delta_r;
+  return u;
+}
+
+void Ekf::check_frozen(Monitor& m, const Eigen::Vector3d& v) {
+  const bool same = m.have_last && v.x() == m.last[0] && v.y() == m.last[1] && v.z() == m.last[2];
+  m.last = {v.x(), v.y(), v.z()};
+  m.have_last = true;
+  if (same) {
+    m.changes = 0;
+    if (++m.repeats + 1 >= cfg_.frozen_repeats) m.frozen = true;
+  } else {
+    m.repeats = 0;
+    if (m.frozen && ++m.changes >= cfg_.passes_for_recovery) m.frozen = false;
+  }
+}
+
+void Ekf::ingest(const EstimatorInput& in) {
+  const ActuatorMeasurement& am = in.actuators;
+  if (am.valid && (!have_act_ || am.utime != act_utime_)) {
+    ActuatorSnapshot a;
+    a.r_p1 = am.r_p1;
+    a.m_b = am.m_b;
+    a.delta_r = am.delta_r;
+    if (have_act_ && am.utime > act_utime_) a.r_p1_dot = (am.r_p1 - act_.r_p1) / ((am.utime - act_utime_) * 1e-6);
+    act_ = a;
+    act_utime_ = am.utime;
+    have_act_ = true;
+  }
+  if (in.imu_new) {
+    const ImuMeasurement& m = in.imu;
+    if (!m.valid) {
+      ++health_.invalid_samples;
+    } else if (initialised_ && m.utime <= t_) {
+      ++health_.late_samples;
+    } else {
+      check_frozen(mon(EstimatorSensor::kGyro), m.angular_rate);
+      check_frozen(mon(EstimatorSensor::kAccel), m.specific_force);
+      if (m.mag_fresh) check_frozen(mon(EstimatorSensor::kMag), m.magnetic_field);
+      mon(EstimatorSensor::kGyro).last_utime = m.utime;
+      mon(EstimatorSensor::kAccel).last_utime = m.utime;
+      if (m.mag_fresh) mon(EstimatorSensor::kMag).last_utime = m.utime;
+      if (initialised_) {
+        if (!imu_.push({m, act_})) ++health_.buffer_overflows;
+      }
+      if (!have_imu_ || m.utime >= first_imu_.utime) first_imu_ = m;
+      have_imu_ = true;
+      if (m.mag_fresh) {
+        first_mag_ = m.magnetic_field;
+        have_mag_ = true;
+      }
+    }
+  }
+  if (in.pressure_new) {
+    const PressureMeasurement& m = in.pressure;
+    if (!m.valid || !std::isfinite(m.pressure)) {
+      ++health_.invalid_samples;
+    } else if (initialised_ && m.utime <= t_) {
+      ++health_.late_samples;
+    } else {
+      Monitor& pm = mon(EstimatorSensor::kPressure);
+      check_frozen(pm, Eigen::Vector3d(m.pressure, 0.0, 0.0));
+      pm.last_utime = m.utime;
+      if (initialised_ && !pressure_.push({m, act_})) ++health_.buffer_overflows;
+      first_pressure_ = m;
+      have_pressure_ = true;
+    }
+  }
+  if (in.gps_new) {
+    const GpsMeasurement& m = in.gps;
+    if (!m.valid || !m.north_east.allFinite()) {
+      ++health_.invalid_samples;
+    } else if (initialised_ && m.utime <= t_) {
+      ++health_.late_samples;
+    } else {
+      mon(EstimatorSensor::kGps).last_utime = m.utime;
+      if (initialised_ && !gps_.push({m, act_})) ++health_.buffer_overflows;
+      first_gps_ = m;
+      have_gps_ = true;
+    }
+  }
+}
+
+void Ekf::try_initialise() {
+  if (!(have_imu_ && have_mag_ && have_pressure_)) return;
+  const Eigen::Vector3d f = first_imu_.specific_force;
+  if (!(f.norm() > 0.5 * cfg_.gravity)) return;
+  // Tilt from gravity: f = -g R^T e3 at rest.
+  const double phi = std::atan2(-f.y(), -f.z());
+  const double theta = std::atan2(f.x(), std::sqrt(f.y() * f.y() + f.z() * f.z()));
+  const Eigen::Quaterniond tilt = model::quaternion_from_euler(phi, theta, 0.0);
+  const Eigen::Vector3d b = cfg_.soft_iron * (first_mag_ - cfg_.hard_iron);
+  const double psi = heading_from_field(b, tilt, cfg_.declination);
+  x_ = NavState{};
+  x_.q = model::quaternion_from_euler(phi, theta, psi);
+  x_.p.z() = cfg_.depth_from_pressure(first_pressure_.pressure);
+  if (have_gps_) x_.p.head<2>() = first_gps_.north_east;
+  P_.setZero();
+  auto var = [&](int i, int n, double s) {
+    for (int k = 0; k < n; ++k) P_(i + k, i + k) = s * s;
+  };
+  const double s_ne = have_gps_ ? std::max(first_gps_.horizontal_accuracy, cfg_.gps_min_accuracy)
+                                : cfg_.initial_position_sigma;
+  var(kIdxP, 2, s_ne);
+  var(kIdxP + 2, 1, cfg_.initial_depth_sigma);
+  var(kIdxTh, 2, cfg_.initial_tilt_sigma);
+  // Body-frame attitude error: the heading uncertainty is about NED z; R e_z-body ~ NED z only
+  // when level, so spread it over the body axes by R^T e3.
+  const Eigen::Vector3d k_b = x_.q.toRotationMatrix().row(2).transpose();
+  P_.block<3, 3>(kIdxTh, kIdxTh) +=
+      (cfg_.initial_heading_sigma * cfg_.initial_heading_sigma) * (k_b * k_b.transpose());
+  var(kIdxV, 3, cfg_.initial_velocity_sigma);
+  var(kIdxBg, 3, cfg_.initial_gyro_bias_sigma);
+  var(kIdxBa, 3, cfg_.initial_accel_bias_sigma);
+  var(kIdxC, 2, cfg_.initial_current_sigma);
+  var(kIdxMb, 1, cfg_.initial_buoyancy_sigma);
+  t_ = first_imu_.utime;
+  gyro_held_ = first_imu_.angular_rate;
+  J_valid_ = false;
+  imu_.clear();
+  pressure_.clear();
+  gps_.clear();
+  initialised_ = true;
+}
+
+void Ekf::clamp_covariance() {
+  P_ = 0.5 * (P_ + P_.transpose());
+  const double vmin = cfg_.min_sigma * cfg_.min_sigma;
+  for (int i = 0; i < kN; ++i) {
+    const double v = P_(i, i);
+    const double vmax = var_max_[static_cast<std::size_t>(i)];
+    if (!(v >= vmin)) {
+      P_(i, i) = vmin;  // adding to the diagonal keeps P positive semi-definite (also catches NaN)
+    } else if (v > vmax) {
+      const double s = std::sqrt(vmax / v);  // scale row and column: P stays PSD, variance = vmax
+      P_.row(i) *= s;
+      P_.col(i) *= s;
+      health_.covariance_bound_exceeded = true;
+    }
+  }
+}
+
+void Ekf::propagate_to(std::int64_t t_us, const ActuatorSnapshot& a) {
+  const std::int64_t max_step = to_us(cfg_.max_step);
+  const ProcessInput u = input(a);
+  while (t_ < t_us) {
+    const std::int64_t step = std::min(max_step, t_us - t_);
+    const double dt = static_cast<double>(step) * 1e-6;
+    const Eigen::Vector3d vd = process_.v_dot(x_, u);
+    if (!J_valid_) {
+      process_.jacobian(x_, u, vd, J_);
+      J_valid_ = true;
+    }
+    Covariance F;
+    process_.propagate(x_, u, dt, J_, vd, &F);
+    P_ = F * P_ * F.transpose();
+    process_.add_process_noise(P_, u, dt);
+    clamp_covariance();
+    t_ += step;
+  }
+}
+
+template <int M>
+bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, kN>& H,
+               const Eigen::Matrix<double, M, 1>& r, double gate, int failures_for_fault, std::int64_t utime) {
+  Monitor& m = mon(s);
+  using MatM = Eigen::Matrix<double, M, M>;
+  const Eigen::Matrix<double, kN, M> PHt = P_ * H.transpose();
+  MatM S = H * PHt;
+  S.diagonal() += r;
+  double ratio = 0.0;
+  for (int i = 0; i < M; ++i) {
+    if (!(S(i, i) > 0.0) || !std::isfinite(y(i))) {
+      ++health_.skipped_updates;
+      return false;
+    }
+    ratio = std::max(ratio, y(i) * y(i) / (gate * gate * S(i, i)));
+  }
+  const double nis = y.dot(S.inverse() * y);
+  health_.test_ratio[idx(s)] = ratio;
+  health_.nis[idx(s)] = nis;
+  // Running mean of NIS per degree of freedom; one sample counts at most gate^2 (a short burst of
+  // outliers does not mark the filter unhealthy, a NIS that stays high does).
+  const double dt = m.nis_utime > 0 ? std::max(0.0, (utime - m.nis_utime) * 1e-6) : cfg_.nis_time_constant;
+  const double alpha = std::min(1.0, dt / cfg_.nis_time_constant);
+  m.nis_avg += alpha * (std::min(nis / M, gate * gate) - m.nis_avg);
+  m.nis_utime = utime;
+
+  const bool pass = ratio <= 1.0;
+  if (m.gate_fault) {
+    m.gate_passes = pass ? m.gate_passes + 1 : 0;
+    if (m.gate_passes >= cfg_.passes_for_recovery) {
+      m.gate_fault = false;
+      m.gate_failures = 0;
+    }
+    return false;  // left out until consistent again
+  }
+  if (!pass) {
+    health_.rejected_bits |= bit(s);
+    if (++m.gate_failures >= failures_for_fault) {
+      m.gate_fault = true;
+      m.gate_passes = 0;
+    }
+    return false;
+  }
+  m.gate_failures = 0;
+
+  // Sequential scalar updates (R diagonal), each in Joseph form expanded for a scalar:
+  //   P+ = (I - k h) P (I - k h)^T + k r k^T = P - k m^T - m k^T + s k k^T,  m = P h^T, s = h m + r.
+  ErrorVector dx = ErrorVector::Zero();
+  for (int i = 0; i < M; ++i) {
+    const Eigen::Matrix<double, 1, kN> h = H.row(i);
+    const ErrorVector mv = P_ * h.transpose();
+    const double si = h.dot(mv) + r(i);
+    if (!(si > 0.0)) {
+      ++health_.skipped_updates;
+      continue;
+    }
+    const ErrorVector k = mv / si;
+    const double yi = y(i) - h.dot(dx);
+    dx += k * yi;
+    P_ += si * (k * k.transpose()) - k * mv.transpose() - mv * k.transpose();
+  }
+  x_ = inject(x_, dx);
+  clamp_covariance();
+  return true;
+}
+
+void Ekf::fuse_imu(const ImuEntry& e) {
+  propagate_to(e.m.utime, e.a);
+  const bool gyro_ok = !mon(EstimatorSensor::kGyro).faulty();
+  if (gyro_ok) gyro_held_ = e.m.angular_rate;
+  const ProcessInput u = input(e.a);
+  const Eigen::Vector3d w = GliderProcess::omega(x_, u);
+  const Eigen::Vector3d vd = process_.v_dot(x_, u);
+  process_.jacobian(x_, u, vd, J_);
+  J_valid_ = true;
+  if (!mon(EstimatorSensor::kAccel).faulty() || mon(EstimatorSensor::kAccel).gate_fault) {
+    if (!mon(EstimatorSensor::kAccel).frozen && !mon(EstimatorSensor::kAccel).stopped) {
+      MeasJacobian<3> H;
+      const Eigen::Vector3d h = accel_model(x_, w, vd, J_, process_.gravity(), &H);
+      const Eigen::Vector3d y = e.m.specific_force - h;
+      const double r = cfg_.accel_noise * cfg_.accel_noise;
+      fuse<3>(EstimatorSensor::kAccel, y, H, Eigen::Vector3d::Constant(r), cfg_.accel_gate,
+              cfg_.gate_failures_for_fault, e.m.utime);
+    }
+  }
+  Monitor& mm = mon(EstimatorSensor::kMag);
+  if (e.m.mag_fresh && !mm.frozen && !mm.stopped) {
+    MeasJacobian<1> H;
+    const double psi = heading_model(x_, &H);
+    const Eigen::Vector3d b = cfg_.soft_iron * (e.m.magnetic_field - cfg_.hard_iron);
+    const double meas = heading_from_field(b, x_.q, cfg_.declination);
+    Eigen::Matrix<double, 1, 1> y, r;
+    y(0) = wrap_pi(meas - psi);
+    r(0) = cfg_.heading_noise * cfg_.heading_noise;
+    fuse<1>(EstimatorSensor::kMag, y, H, r, cfg_.mag_gate, cfg_.gate_failures_for_fault, e.m.utime);
+  }
+}
+
+void Ekf::fuse_pressure(const PressureEntry& e) {
+  propagate_to(e.m.utime, e.a);
+  const Monitor& pm = mon(EstimatorSensor::kPressure);
+  if (pm.frozen || pm.stopped) return;
+  MeasJacobian<1> H = MeasJacobian<1>::Zero();
+  H(0, kIdxP + 2) = 1.0;
+  Eigen::Matrix<double, 1, 1> y, r;
+  y(0) = cfg_.depth_from_pressure(e.m.pressure) - x_.p.z();
+  r(0) = cfg_.depth_noise * cfg_.depth_noise;
+  fuse<1>(EstimatorSensor::kPressure, y, H, r, cfg_.depth_gate, cfg_.gate_failures_for_fault, e.m.utime);
+}
+
+void Ekf::fuse_gps(const GpsEntry& e) {
+  propagate_to(e.m.utime, e.a);
+  const double acc = std::max(e.m.horizontal_accuracy, cfg_.gps_min_accuracy);
+  MeasJacobian<2> H = MeasJacobian<2>::Zero();
+  H(0, kIdxP) = 1.0;
+  H(1, kIdxP + 1) = 1.0;
+  const Eigen::Vector2d y = e.m.north_east - x_.p.head<2>();
+  const bool fused = fuse<2>(EstimatorSensor::kGps, y, H, Eigen::Vector2d::Constant(acc * acc), cfg_.gps_gate,
+                             cfg_.gps_gate_failures_for_fault, e.m.utime);
+  if (fused && e.m.velocity_valid && e.m.velocity_ne.allFinite()) {
+    MeasJacobian<2> Hv;
+    const Eigen::Vector2d yv = e.m.velocity_ne - gps_velocity_model(x_, &Hv);
+    const double rv = cfg_.gps_velocity_noise * cfg_.gps_velocity_noise;
+    fuse<2>(EstimatorSensor::kGps, yv, Hv, Eigen::Vector2d::Constant(rv), cfg_.gps_gate,
+            cfg_.gps_gate_failures_for_fault, e.m.utime);
+  }
+}
+
+void Ekf::process_events(std::int64_t t_fusion) {
+  for (;;) {
+    // The oldest buffered sample not newer than the fusion time; ties: IMU, pressure, GPS.
+    std::int64_t best = t_fusion + 1;
+    int which = -1;
+    if (imu_.size > 0 && imu_.front().m.utime < best) {
+      best = imu_.front().m.utime;
+      which = 0;
+    }
+    if (pressure_.size > 0 && pressure_.front().m.utime < best) {
+      best = pressure_.front().m.utime;
+      which = 1;
+    }
+    if (gps_.size > 0 && gps_.front().m.utime < best) {
+      best = gps_.front().m.utime;
+      which = 2;
+    }
+    if (which < 0) break;
+    if (which == 0) {
+      const ImuEntry e = imu_.front();
+      imu_.pop();
+      fuse_imu(e);
+    } else if (which == 1) {
+      const PressureEntry e = pressure_.front();
+      pressure_.pop();
+      fuse_pressure(e);
+    } else {
+      const GpsEntry e = gps_.front();
+      gps_.pop();
+      fuse_gps(e);
+    }
+  }
+  // Without IMU samples (stopped) the filter still moves on, in steps of at least max_step.
+  if (t_fusion - t_ > to_us(cfg_.max_step)) propagate_to(t_fusion, act_);
+}
+
+void Ekf::publish(std::int64_t t_us) {
+  // Output prediction: the delayed state brought to the tick over the buffered gyro samples
+  // (nominal state only; the model's v_dot taken once).
+  NavState xo = x_;
+  ProcessInput u = input(act_);
+  const Eigen::Vector3d vd = process_.v_dot(x_, u);
+  std::int64_t t = t_;
+  const bool gyro_ok = u.gyro_ok;
+  for (int i = 0; i < imu_.size; ++i) {
+    const ImuEntry& e = imu_.at(i);
+    if (e.m.utime > t_us) break;
+    if (e.m.utime > t) {
+      process_.propagate(xo, u, (e.m.utime - t) * 1e-6, J_, vd, nullptr);
+      t = e.m.utime;
+    }
+    if (gyro_ok) u.gyro = e.m.angular_rate;
+  }
+  if (t_us > t) process_.propagate(xo, u, (t_us - t) * 1e-6, J_, vd, nullptr);
+
+  est_.utime = t_us;
+  est_.initialised = initialised_;
+  est_.position_ned = xo.p;
+  est_.attitude = xo.q;
+  est_.euler = model::euler_from_quaternion(xo.q);
+  est_.velocity_body = xo.v;
+  est_.omega_body = GliderProcess::omega(xo, u);
+  est_.current_ne = xo.c;
+  est_.depth_rate = xo.q.toRotationMatrix().row(2).dot(xo.v);
+  est_.buoyancy_offset = xo.mb;
+  est_.n_states = kN;
+  for (int i = 0; i < kN; ++i) est_.covariance_diagonal[static_cast<std::size_t>(i)] = P_(i, i);
+}
+
+void Ekf::step(const EstimatorInput& in) {
+  health_.rejected_bits = 0;
+  health_.covariance_bound_exceeded = false;
+  ingest(in);
+  if (!initialised_) {
+    try_initialise();
+    if (!initialised_) {
+      est_.utime = in.utime;
+      health_.healthy = false;
+      return;
+    }
+  }
+  // Stopped sensors.
+  Monitor& g = mon(EstimatorSensor::kGyro);
+  Monitor& a = mon(EstimatorSensor::kAccel);
+  g.stopped = a.stopped = (in.utime - g.last_utime) > to_us(cfg_.imu_timeout);
+  Monitor& p = mon(EstimatorSensor::kPressure);
+  p.stopped = (in.utime - p.last_utime) > to_us(cfg_.pressure_timeout);
+
+  process_events(in.utime - to_us(cfg_.fusion_horizon));
+  publish(in.utime);
+
+  health_.fault_bits = 0;
+  bool nis_high = false;
+  for (int s = 0; s < kSensors; ++s) {
+    const Monitor& m = monitors_[static_cast<std::size_t>(s)];
+    if (m.faulty()) health_.fault_bits |= 1u << s;
+    else if (m.nis_avg > cfg_.nis_high_ratio) nis_high = true;
+  }
+  health_.nis_high = nis_high;
+  health_.healthy = initialised_ && !health_.covariance_bound_exceeded && !nis_high && P_.allFinite();
+}
+
+}  // namespace glider::estimator

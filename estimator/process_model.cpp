@@ -1,0 +1,137 @@
+#include "estimator/process_model.h"
+
+#include <vector>
+
+namespace glider::estimator {
+namespace {
+
+model::Environment make_environment(const EstimatorConfig& c) {
+  model::Environment env;  // still water: the model's velocity is the velocity through the water
+  if (c.density_profile_size > 0) {
+    std::vector<model::DensitySample> s;
+    for (int i = 0; i < c.density_profile_size; ++i) {
+      const DensityPoint& d = c.density_profile[static_cast<std::size_t>(i)];
+      s.push_back({d.depth, d.density});
+    }
+    env.set_density_profile(s);
+  } else {
+    env.set_density(c.water_density);
+  }
+  env.set_gravity(c.gravity);
+  env.set_surface_pressure(c.surface_pressure);
+  return env;
+}
+
+model::IntegratorSettings settings() {
+  // The filter never steps the plant (only accelerations()), so no RK4 step bound applies.
+  model::IntegratorSettings s;
+  s.method = model::IntegratorMethod::kDormandPrince45;
+  return s;
+}
+
+// Forward-difference steps: ~sqrt(eps) times the variable's scale.
+constexpr double kStepTheta = 1e-6;  // rad
+constexpr double kStepV = 1e-6;      // m/s
+constexpr double kStepOmega = 1e-6;  // rad/s
+constexpr double kStepMb = 1e-6;     // kg
+constexpr double kStepZ = 1e-5;      // m
+
+}  // namespace
+
+GliderProcess::GliderProcess(const model::VehicleParams& vehicle, const EstimatorConfig& config)
+    : plant_(vehicle, make_environment(config), settings()),
+      cfg_(config),
+      g_(config.gravity),
+      r_p2_(vehicle.moving_mass.r_p2),
+      r_p3_(vehicle.moving_mass.r_p3) {}
+
+model::State GliderProcess::model_state(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& w) const {
+  model::State s;
+  s.position = x.p;
+  s.attitude = x.q;
+  s.v = x.v;
+  s.omega = w;
+  s.r_p = Eigen::Vector3d(u.r_p1, r_p2_, r_p3_);
+  s.r_p_dot = Eigen::Vector3d(u.r_p1_dot, 0.0, 0.0);
+  s.m_b = u.m_b + x.mb;
+  s.delta_r = u.delta_r;
+  return s;
+}
+
+Eigen::Vector3d GliderProcess::v_dot(const NavState& x, const ProcessInput& u) const {
+  Eigen::Vector3d vd, wd;
+  plant_.accelerations(model_state(x, u, omega(x, u)), Eigen::Vector3d::Zero(), vd, wd);
+  return vd;
+}
+
+void GliderProcess::jacobian(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& v_dot0,
+                             DynamicsJacobian& J) const {
+  const Eigen::Vector3d w0 = omega(x, u);
+  const model::State s0 = model_state(x, u, w0);
+  Eigen::Vector3d vd, wd;
+  auto eval = [&](const model::State& s) {
+    plant_.accelerations(s, Eigen::Vector3d::Zero(), vd, wd);
+    return vd;
+  };
+  for (int k = 0; k < 3; ++k) {
+    model::State s = s0;
+    s.attitude = (x.q * quat_exp(kStepTheta * Eigen::Vector3d::Unit(k))).normalized();
+    J.d_theta.col(k) = (eval(s) - v_dot0) / kStepTheta;
+    s = s0;
+    s.v(k) += kStepV;
+    J.d_v.col(k) = (eval(s) - v_dot0) / kStepV;
+    s = s0;
+    s.omega(k) += kStepOmega;
+    J.d_omega.col(k) = (eval(s) - v_dot0) / kStepOmega;
+  }
+  model::State s = s0;
+  s.m_b += kStepMb;
+  J.d_mb = (eval(s) - v_dot0) / kStepMb;
+  s = s0;
+  s.position.z() += kStepZ;
+  J.d_z = (eval(s) - v_dot0) / kStepZ;
+}
+
+void GliderProcess::propagate(NavState& x, const ProcessInput& u, double dt, const DynamicsJacobian& J,
+                              const Eigen::Vector3d& v_dot, Covariance* F) const {
+  const Eigen::Vector3d w = omega(x, u);
+  const Eigen::Matrix3d R = x.q.toRotationMatrix();
+  const Eigen::Quaterniond dq = quat_exp(w * dt);
+  if (F != nullptr) {
+    Covariance& f = *F;
+    f.setIdentity();
+    f.block<3, 3>(kIdxP, kIdxTh) = -R * skew(x.v) * dt;
+    f.block<3, 3>(kIdxP, kIdxV) = R * dt;
+    f.block<2, 2>(kIdxP, kIdxC) = Eigen::Matrix2d::Identity() * dt;
+    f.block<3, 3>(kIdxTh, kIdxTh) = dq.toRotationMatrix().transpose();
+    f.block<3, 3>(kIdxV, kIdxTh) = J.d_theta * dt;
+    f.block<3, 3>(kIdxV, kIdxV) += J.d_v * dt;
+    f.block<3, 1>(kIdxV, kIdxMb) = J.d_mb * dt;
+    f.block<3, 1>(kIdxV, kIdxP + 2) = J.d_z * dt;
+    if (u.gyro_ok) {
+      f.block<3, 3>(kIdxTh, kIdxBg) = -Eigen::Matrix3d::Identity() * dt;
+      f.block<3, 3>(kIdxV, kIdxBg) = -J.d_omega * dt;
+    }
+  }
+  x.p += (R * x.v + Eigen::Vector3d(x.c.x(), x.c.y(), 0.0)) * dt;
+  x.q = (x.q * dq).normalized();
+  x.v += v_dot * dt;
+}
+
+void GliderProcess::add_process_noise(Covariance& P, const ProcessInput& u, double dt) const {
+  const EstimatorConfig& c = cfg_;
+  const double g2 = u.gyro_ok ? c.gyro_noise_density * c.gyro_noise_density
+                              : c.gyro_fault_rate_noise * c.gyro_fault_rate_noise;
+  auto add = [&](int i, int n, double density) {
+    for (int k = 0; k < n; ++k) P(i + k, i + k) += density * density * dt;
+  };
+  add(kIdxP, 3, c.position_process_noise);
+  for (int k = 0; k < 3; ++k) P(kIdxTh + k, kIdxTh + k) += g2 * dt;
+  add(kIdxV, 3, c.velocity_process_noise);
+  add(kIdxBg, 3, c.gyro_bias_random_walk);
+  add(kIdxBa, 3, c.accel_bias_random_walk);
+  add(kIdxC, 2, c.current_random_walk);
+  add(kIdxMb, 1, c.buoyancy_random_walk);
+}
+
+}  // namespace glider::estimator

@@ -1,0 +1,71 @@
+#pragma once
+// The filter's process model: model/'s glider dynamics (model::Plant::accelerations, paper eq.
+// 1-11 with eq. 21-22 hydrodynamics; the same code the simulator flies) in still water, so the
+// body velocity it integrates is the velocity through the water (exact for a uniform, steady
+// current: the water frame is then inertial). Driven by the measured actuator positions and the
+// bias-corrected gyro. Position integrates R v + current. Allocation-free after construction.
+#include <Eigen/Core>
+
+#include "estimator/estimator_config.h"
+#include "estimator/nav_state.h"
+#include "model/plant.h"
+#include "model/vehicle_params.h"
+
+namespace glider::estimator {
+
+// What drives one prediction step.
+struct ProcessInput {
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();  // rad/s, measured (bias not removed)
+  bool gyro_ok = true;   // false: the gyro is left out; the attitude holds, with extra noise
+  double r_p1 = 0.0;     // m
+  double r_p1_dot = 0.0; // m/s
+  double m_b = 0.0;      // kg, measured ballast (the state's offset is added)
+  double delta_r = 0.0;  // rad
+};
+
+// Partial derivatives of the model's v_dot (body, m/s^2) at a state: columns are the body-frame
+// attitude error, v, omega, the buoyancy offset and depth.
+struct DynamicsJacobian {
+  Eigen::Matrix3d d_theta = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_v = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d d_omega = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d d_mb = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_z = Eigen::Vector3d::Zero();
+};
+
+class GliderProcess {
+ public:
+  // Throws std::invalid_argument when the vehicle is unusable (model::Plant's checks).
+  GliderProcess(const model::VehicleParams& vehicle, const EstimatorConfig& config);
+
+  // Body angular rate the model sees: gyro - bias (0 when the gyro is left out).
+  static Eigen::Vector3d omega(const NavState& x, const ProcessInput& u) {
+    return u.gyro_ok ? Eigen::Vector3d(u.gyro - x.bg) : Eigen::Vector3d::Zero();
+  }
+  // v_dot of the glider model (through-the-water velocity, body axes).
+  Eigen::Vector3d v_dot(const NavState& x, const ProcessInput& u) const;
+  // Its Jacobian. The model is double-only code, so it is differentiated here by forward
+  // differences of the model's own function (steps in jacobian_steps); tested against central
+  // differences in tests/estimator.
+  void jacobian(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& v_dot0, DynamicsJacobian& J) const;
+
+  // One Euler step of dt (s): x <- f(x, u, dt). If F is given it receives the error-state
+  // transition matrix built from J (analytic kinematics, the dynamics block from J).
+  void propagate(NavState& x, const ProcessInput& u, double dt, const DynamicsJacobian& J,
+                 const Eigen::Vector3d& v_dot, Covariance* F) const;
+  // Discrete process noise of a step of dt (diagonal).
+  void add_process_noise(Covariance& P, const ProcessInput& u, double dt) const;
+
+  double gravity() const { return g_; }
+  const model::Plant& plant() const { return plant_; }
+
+ private:
+  model::State model_state(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& w) const;
+
+  model::Plant plant_;
+  EstimatorConfig cfg_;
+  double g_;
+  double r_p2_, r_p3_;
+};
+
+}  // namespace glider::estimator
