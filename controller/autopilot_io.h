@@ -20,6 +20,8 @@ struct NavState {
   Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();     // rad/s
   Eigen::Vector2d current_ne = Eigen::Vector2d::Zero();     // m/s
   double depth_rate = 0.0;                                  // m/s, > 0 descending
+  double water_density = 0.0;  // kg/m^3 at the vehicle; 0: unknown (the vehicle's nominal density)
+  double altitude = -1.0;      // m above the bottom (altimeter); < 0: unknown
 };
 
 // One actuator as measured, in the model's units (r_p1 m, m_b kg, delta_r rad).
@@ -104,6 +106,9 @@ struct MissionStatus {
   double pump_volume_moved = 0.0;    // kg of ballast moved, absolute sum
   double moving_mass_travel = 0.0;   // m, absolute sum
   double rudder_travel = 0.0;        // rad, absolute sum
+  bool at_surface = false;           // kSurface: shallower than the mission's surfacing depth
+  std::int32_t waypoint = 0;         // index of the waypoint flown to (waypoint legs)
+  double elapsed = 0.0;              // s since the mission started
 };
 
 // Supervisor conditions, each with its own persistence and action (docs/controller.md).
@@ -135,6 +140,7 @@ struct SupervisorEvent {
   // Which actuators the abort could use (a dead pump or moving mass is left out).
   bool uses_pump = true;
   bool uses_moving_mass = true;
+  bool abort_cleared = false;  // the latched abort was cleared (surfaced + kClearAbort)
 };
 
 constexpr int kMaxEventsPerTick = 8;
@@ -146,6 +152,7 @@ struct ControllerOutput {
   AbortCondition abort_reason = AbortCondition::kNone;
   int n_events = 0;
   std::array<SupervisorEvent, kMaxEventsPerTick> events{};
+  std::int32_t events_dropped = 0;  // events of this tick beyond kMaxEventsPerTick
 };
 
 }  // namespace glider::controller
