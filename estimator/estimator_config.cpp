@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/LU>  // determinant()
 #include <yaml-cpp/yaml.h>
 
 namespace glider::estimator {

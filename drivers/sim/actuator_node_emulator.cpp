@@ -89,7 +89,10 @@ void ActuatorNodeEmulator::handle(const CanFrame& f) {
       if (emergency_) break;  // latched until kClearFaults
       safe_ = false;
       const double wanted = sp.value * config_.scale.position_lsb;
-      const bool out_of_travel = wanted < config_.travel_min || wanted > config_.travel_max;
+      // A setpoint at the travel end arrives rounded to the wire's LSB: within half an LSB it is
+      // the end itself, not beyond it.
+      const double tol = 0.5 * config_.scale.position_lsb;
+      const bool out_of_travel = wanted < config_.travel_min - tol || wanted > config_.travel_max + tol;
       if (out_of_travel)
         fault_bits_ |= proto::kFaultTravelLimit;
       else

@@ -17,6 +17,7 @@ constexpr double kG0 = 9.80665;
 
 Icm20948Emulator::Icm20948Emulator(Icm20948EmulatorConfig config)
     : config_(config), rng_(config.seed) {
+  log_.reserve(kMaxWriteLog);  // HIL's tick allocates nothing, the emulated chip included
   reset_registers();
 }
 

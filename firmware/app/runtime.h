@@ -1,0 +1,96 @@
+#pragma once
+// gliderd: the loop around the deterministic core. It owns the clock, the buses of the mode (Linux
+// on the vehicle, the simulated world in HIL), the drivers, the sensor I/O thread, the telemetry
+// thread, the watchdog and the signals; each tick it gathers the newest samples, steps the core,
+// commands the actuators and hands the record to telemetry. Lockstep HIL runs the same tick on
+// simulated time as fast as the CPU allows.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "drivers/clock.h"
+#include "firmware/app/hil_summary.h"
+#include "firmware/app/watchdog.h"
+#include "firmware/config/runtime_config.h"
+#include "firmware/core/tick_core.h"
+#include "firmware/hil/hil_world.h"
+#include "firmware/io/vehicle_io.h"
+#include "firmware/telemetry/telemetry.h"
+
+namespace glider::firmware {
+
+struct RuntimeOptions {
+  bool lockstep = false;             // HIL only: simulated time, as fast as possible
+  double duration_s = 0.0;           // 0: until the mission ends (HIL) or a signal (hw)
+  double linger_after_end_s = 30.0;  // HIL: keep running this long after complete/abort at the surface
+  bool progress = false;             // one-line progress on stderr
+  bool quiet = false;                // no summary on stdout
+};
+
+// A mission loaded and checked against the vehicle, with its text for the log.
+struct LoadedMission {
+  controller::Mission mission;
+  std::string name;
+  std::string text;
+};
+
+class Runtime {
+ public:
+  // Loads the vehicle and mission named by the config and builds every part of the mode.
+  // Throws ConfigError (bad file or value), std::runtime_error (a device that cannot be opened).
+  Runtime(const RuntimeConfig& config, const RuntimeOptions& options);
+  ~Runtime();
+
+  // Runs until the end condition or stop(); returns the process exit code.
+  int run();
+  // Async-signal-safe.
+  static void request_stop();
+
+  // For tests that drive the loop themselves: begin() starts the telemetry thread, each
+  // lockstep_tick() advances simulated time by one period and runs the tick, end() shuts down
+  // (actuators safe, log closed). run() is begin + loop + end.
+  void begin();
+  void lockstep_tick();
+  void end();
+  const CoreOutputs& last_outputs() const { return core_->outputs(); }
+  const HilSummary& summary() const { return summary_; }
+  HilWorld* world() { return world_.get(); }
+  Telemetry& telemetry() { return *telemetry_; }
+  std::int64_t ticks() const { return tick_; }
+
+ private:
+  void tick(std::int64_t now_us, double lateness_s);
+  bool finished() const;
+
+  RuntimeConfig config_;
+  RuntimeOptions options_;
+  model::VehicleParams vehicle_;
+  LoadedMission mission_;
+  std::unique_ptr<drivers::Clock> clock_;
+  drivers::ManualClock* manual_clock_ = nullptr;
+  std::unique_ptr<HilWorld> world_;
+  std::unique_ptr<drivers::I2cBus> linux_i2c_;
+  std::unique_ptr<drivers::CanBus> linux_can_;
+  std::unique_ptr<drivers::CanBus> watchdog_can_;
+  drivers::CanBus* watchdog_port_ = nullptr;
+  std::unique_ptr<VehicleIo> io_;
+  std::unique_ptr<TickCore> core_;
+  std::unique_ptr<Telemetry> telemetry_;
+  std::unique_ptr<LoopWatchdog> watchdog_;
+  HilSummary summary_;
+  TickRecord record_;
+  std::int64_t period_us_ = 20000;
+  std::int64_t start_us_ = 0;
+  std::int64_t tick_ = 0;
+  std::int64_t overruns_ = 0;
+  std::uint32_t overruns_in_row_ = 0;
+  std::int64_t last_command_us_ = -1;
+  bool realtime_ = false;
+  bool memory_locked_ = false;
+  std::int64_t end_seen_us_ = -1;
+  bool begun_ = false;
+  bool ended_ = false;
+};
+
+}  // namespace glider::firmware

@@ -1,0 +1,124 @@
+#include "firmware/config/yaml_fields.h"
+
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+namespace glider::firmware {
+namespace {
+std::string where(const std::string& file, const YAML::Node& n) {
+  std::ostringstream s;
+  s << file;
+  if (n.IsDefined() && n.Mark().line >= 0) s << ":" << n.Mark().line + 1;
+  return s.str();
+}
+}  // namespace
+
+YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string prefix)
+    : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    fail_at(node_, prefix_.empty() ? "<top>" : prefix_, "must be a mapping of keys to values");
+}
+
+void YamlFields::only(std::initializer_list<const char*> known) const {
+  if (!node_.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const char* n : known) ok = ok || k == n;
+    if (!ok) {
+      std::string list;
+      for (const char* n : known) list += std::string(list.empty() ? "" : ", ") + n;
+      fail_at(kv.first, path(k.c_str()), "unknown key (known: " + list + ")");
+    }
+    if (!seen.insert(k).second) fail_at(kv.first, path(k.c_str()), "given twice");
+  }
+}
+
+bool YamlFields::has(const char* key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+YAML::Node YamlFields::section(const char* key) const {
+  if (!has(key)) return YAML::Node();
+  return node_[key];
+}
+
+void YamlFields::fail(const char* key, const std::string& problem) const {
+  fail_at(has(key) ? node_[key] : node_, path(key), problem);
+}
+
+void YamlFields::fail_at(const YAML::Node& at, const std::string& key_path,
+                         const std::string& problem) const {
+  throw ConfigError(where(file_, at) + ": " + key_path + ": " + problem);
+}
+
+void YamlFields::number(const char* key, double& out, double min, double max) const {
+  if (!has(key)) return;
+  const YAML::Node n = node_[key];
+  double v = 0.0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "not a number");
+  }
+  if (!std::isfinite(v) || v < min || v > max) {
+    std::ostringstream s;
+    s << "value " << n.Scalar() << " outside [" << min << ", " << max << "]";
+    fail(key, s.str());
+  }
+  out = v;
+}
+
+void YamlFields::integer(const char* key, std::int64_t& out, std::int64_t min, std::int64_t max) const {
+  if (!has(key)) return;
+  const YAML::Node n = node_[key];
+  std::int64_t v = 0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    v = n.as<std::int64_t>();
+  } catch (const YAML::Exception&) {
+    fail(key, "not an integer");
+  }
+  if (v < min || v > max) {
+    std::ostringstream s;
+    s << "value " << v << " outside [" << min << ", " << max << "]";
+    fail(key, s.str());
+  }
+  out = v;
+}
+
+void YamlFields::boolean(const char* key, bool& out) const {
+  if (!has(key)) return;
+  try {
+    if (!node_[key].IsScalar()) throw YAML::Exception(node_[key].Mark(), "");
+    out = node_[key].as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "not true or false");
+  }
+}
+
+void YamlFields::text(const char* key, std::string& out) const {
+  if (!has(key)) return;
+  if (!node_[key].IsScalar()) fail(key, "not a text value");
+  out = node_[key].Scalar();
+  if (out.empty()) fail(key, "empty");
+}
+
+void YamlFields::choice(const char* key, std::string& out, std::initializer_list<const char*> allowed) const {
+  if (!has(key)) return;
+  std::string v;
+  text(key, v);
+  std::string list;
+  for (const char* a : allowed) {
+    if (v == a) {
+      out = v;
+      return;
+    }
+    list += std::string(list.empty() ? "" : ", ") + a;
+  }
+  fail(key, "'" + v + "' is not one of " + list);
+}
+
+}  // namespace glider::firmware

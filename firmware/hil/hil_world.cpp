@@ -1,0 +1,119 @@
+#include "firmware/hil/hil_world.h"
+
+#include <cmath>
+
+#include "firmware/io/vehicle_io.h"
+
+namespace glider::firmware {
+namespace {
+
+model::Environment environment(const RuntimeConfig& c, const model::VehicleParams& v) {
+  model::Environment env;
+  env.set_density(v.nominal_density);
+  env.set_surface_pressure(c.sensors.surface_pressure);
+  env.set_current(Eigen::Vector3d(c.hil.current_north, c.hil.current_east, 0.0));
+  return env;
+}
+
+model::IntegratorSettings integrator(const RuntimeConfig& c) {
+  model::IntegratorSettings s;
+  s.dt_max = c.hil.plant_dt_s;
+  return s;
+}
+
+drivers::Icm20948EmulatorConfig icm_config(std::uint64_t seed) {
+  drivers::Icm20948EmulatorConfig c;
+  c.seed = seed;
+  // A turn-on gyro bias of a few tenths of a deg/s per axis (DS-000189 gives +-5 dps untrimmed;
+  // a calibrated unit sits well inside it): the estimator has to find it.
+  std::mt19937_64 g(seed ^ 0x9E3779B97F4A7C15ULL);
+  std::normal_distribution<double> n(0.0, 0.2 * 3.14159265358979323846 / 180.0);
+  for (double& b : c.gyro_bias_rad_s) b = n(g);
+  return c;
+}
+
+drivers::Ms5837EmulatorConfig ms_config(std::uint64_t seed) {
+  drivers::Ms5837EmulatorConfig c;
+  c.seed = seed + 17;
+  return c;
+}
+
+drivers::SimActuatorNodesConfig nodes_config(const model::VehicleParams& v) {
+  drivers::SimActuatorNodesConfig c;
+  drivers::apply_limits(actuator_limits_from_vehicle(v), c);
+  return c;
+}
+
+std::array<double, 3> arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+HilWorld::HilWorld(drivers::Clock& clock, const model::VehicleParams& vehicle, const RuntimeConfig& config)
+    : clock_(clock),
+      plant_(vehicle, environment(config, vehicle), integrator(config)),
+      mounting_(drivers::imu_mounting_from_rpy(config.sensors.imu_mounting_roll_deg * M_PI / 180.0,
+                                               config.sensors.imu_mounting_pitch_deg * M_PI / 180.0,
+                                               config.sensors.imu_mounting_yaw_deg * M_PI / 180.0)),
+      i2c_(clock, drivers::I2cLatencyProfile::for_bridge(drivers::I2cBridge::kCp2112), config.hil.seed),
+      icm_(icm_config(config.hil.seed)),
+      ms_(ms_config(config.hil.seed)),
+      nodes_(clock, nodes_config(vehicle)),
+      ballast_density_(vehicle.nominal_density),
+      dt_(config.hil.plant_dt_s),
+      t_us_(clock.now_us()),
+      t0_us_(clock.now_us()),
+      gps_sigma_(config.hil.gps_accuracy),
+      rng_(config.hil.seed * 7919 + 3) {
+  i2c_.attach(static_cast<std::uint8_t>(config.sensors.imu_address), icm_);
+  i2c_.attach(static_cast<std::uint8_t>(config.sensors.pressure_address), ms_);
+  // Start floating level at the surface (or at the configured depth), the mechanisms where the
+  // emulated nodes start.
+  model::State s;
+  s.position = Eigen::Vector3d(0.0, 0.0, config.hil.start_depth);
+  const drivers::ActuatorTruthState a = nodes_.truth();
+  s.r_p = Eigen::Vector3d(a.r_p1, vehicle.moving_mass.r_p2, vehicle.moving_mass.r_p3);
+  s.m_b = a.V_b * ballast_density_;
+  s.delta_r = a.delta_r;
+  plant_.set_state(s);
+  plant_.set_time(0.0);
+  feed_sensors();
+}
+
+void HilWorld::feed_sensors() {
+  const model::SensorTruth t = plant_.truth();
+  drivers::ImuTruth imu;
+  imu.angular_rate_rad_s = mounting_.to_chip(arr(t.angular_rate));
+  imu.specific_force_m_s2 = mounting_.to_chip(arr(t.specific_force));
+  imu.magnetic_field_t = mounting_.to_chip(arr(t.magnetic_field));
+  imu.temperature_degc = t.temperature + 5.0;  // the electronics run warmer than the water
+  icm_.set_truth(imu);
+  ms_.set_truth(t.pressure, t.temperature);
+}
+
+void HilWorld::advance_to(std::int64_t t_us) {
+  while (t_us_ < t_us) {
+    const std::int64_t step_us = std::min<std::int64_t>(t_us - t_us_, std::llround(dt_ * 1e6));
+    const drivers::ActuatorTruthState a = nodes_.truth();
+    status_ = plant_.step_with_actuators(static_cast<double>(step_us) * 1e-6, a.r_p1,
+                                         a.V_b * ballast_density_, a.delta_r);
+    t_us_ += step_us;
+  }
+  feed_sensors();
+  nodes_.update(plant_.truth().pressure);
+}
+
+HilGpsFix HilWorld::gps(std::int64_t now_us) {
+  HilGpsFix out;
+  // The antenna clears the water only with the hull at the surface (CB within ~10 cm).
+  if (plant_.state().position.z() > 0.1 || now_us < next_gps_us_) return out;
+  next_gps_us_ = now_us + 1000000;
+  std::normal_distribution<double> n(0.0, gps_sigma_);
+  out.valid = true;
+  out.fix.utime = now_us;
+  out.fix.north_east = plant_.state().position.head<2>() + Eigen::Vector2d(n(rng_), n(rng_));
+  out.fix.horizontal_accuracy = gps_sigma_;
+  out.fix.valid = true;
+  return out;
+}
+
+}  // namespace glider::firmware
