@@ -3,12 +3,22 @@ add_library(glider_warnings INTERFACE)
 target_compile_options(glider_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   -Wconversion-null $<$<BOOL:${GLIDER_WERROR}>:-Werror>)
 
+option(GLIDER_TSAN "Build with ThreadSanitizer (tools/glider sanitize builds the threaded tests so)" OFF)
+if(GLIDER_SANITIZE AND GLIDER_TSAN)
+  message(FATAL_ERROR "GLIDER_SANITIZE (ASan) and GLIDER_TSAN cannot be combined: use two build dirs")
+endif()
 if(GLIDER_SANITIZE)
   # vptr is off: LCM 1.3.1's header-only C++ subscription callbacks fail GCC 12's vptr check
   # (and then misbehave under it), while plain ASan and the rest of UBSan pass them.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow is not in -fsanitize=undefined: a double -> integer conversion out of
+  # range is UB that otherwise goes unseen (the square-wave schedule had one).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize=vptr
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(GLIDER_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # glider_layer_library(NAME DIR LINKS...): one library per layer, its sources globbed from DIR

@@ -21,13 +21,25 @@
 
 namespace glider::firmware {
 
-// Single-writer, many-reader mailbox: two seqlocked slots. The writer fills the slot the readers
-// are not told about, then publishes it; so a writer preempted half-way through a write never
-// makes a reader wait (the readers keep reading the other, complete slot). A reader retries only
-// if the writer completed a whole write and started the next one during its copy. The data are
-// relaxed atomic words, so there is no data race in the C++ memory model. No locks, no
+// Test seam: the stress test widens the race windows through these (no-ops in production).
+struct NoMailboxPause {
+  static void reader_after_index_load() noexcept {}
+  static void writer_before_publish() noexcept {}
+};
+
+// Single-writer, many-reader mailbox: two seqlocked slots, each stamped with the number of the
+// write it holds. The writer fills the slot the readers are not told about, then publishes it; so
+// a writer preempted half-way through a write never makes a reader wait (the readers keep reading
+// the other, complete slot). A reader takes the slot of the newest published write n and accepts
+// the copy only if it is untorn (seq unchanged and even) AND it is write n: a reader stalled after
+// loading n could otherwise copy write n+2 from the same slot before n+1 is even published and
+// then, on its next read, get n+1 -- time going backwards. With the stamp every read returns the
+// write published at its own load of the index, and those loads are ordered, so one reader's
+// reads never go back in time. A reader retries only if the writer completed a write and started
+// the next during its copy (the writer made progress); the writer never waits. The data are
+// atomic words, so there is no data race in the C++ memory model. No locks, no
 // allocation; read() is noexcept.
-template <typename T>
+template <typename T, typename Pause = NoMailboxPause>
 class SeqlockMailbox {
   static_assert(std::is_trivially_copyable_v<T>, "mailbox payload must be trivially copyable");
   static constexpr std::size_t kWords = (sizeof(T) + 7) / 8;
@@ -39,10 +51,13 @@ class SeqlockMailbox {
     const std::uint64_t n = published_.load(std::memory_order_relaxed);
     Slot& slot = slots_[n & 1u];
     const std::uint64_t s = slot.seq.load(std::memory_order_relaxed);
+    // Release stores of the data (free on x86, and no fences, which TSan cannot model): a reader
+    // that sees any word of this write also sees the odd seq stored before it.
     slot.seq.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) slot.words[i].store(buf[i], std::memory_order_relaxed);
+    slot.stamp.store(n + 1, std::memory_order_release);
+    for (std::size_t i = 0; i < kWords; ++i) slot.words[i].store(buf[i], std::memory_order_release);
     slot.seq.store(s + 2, std::memory_order_release);
+    Pause::writer_before_publish();
     published_.store(n + 1, std::memory_order_release);
   }
 
@@ -51,12 +66,14 @@ class SeqlockMailbox {
     std::uint64_t buf[kWords];
     for (;;) {
       const std::uint64_t n = published_.load(std::memory_order_acquire);
+      Pause::reader_after_index_load();
       const Slot& slot = slots_[(n - 1) & 1u];
       const std::uint64_t s1 = slot.seq.load(std::memory_order_acquire);
       if (s1 & 1u) continue;  // the writer lapped us and is refilling this slot: take the other
-      for (std::size_t i = 0; i < kWords; ++i) buf[i] = slot.words[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
-      if (slot.seq.load(std::memory_order_relaxed) == s1) break;
+      // Acquire loads: the seq re-check below cannot move before them.
+      const std::uint64_t stamp = slot.stamp.load(std::memory_order_acquire);
+      for (std::size_t i = 0; i < kWords; ++i) buf[i] = slot.words[i].load(std::memory_order_acquire);
+      if (slot.seq.load(std::memory_order_relaxed) == s1 && stamp == n) break;
     }
     T value;
     std::memcpy(&value, buf, sizeof(T));
@@ -68,6 +85,7 @@ class SeqlockMailbox {
  private:
   struct Slot {
     std::atomic<std::uint64_t> seq{0};
+    std::atomic<std::uint64_t> stamp{0};  // the number (1, 2, ...) of the write this slot holds
     std::array<std::atomic<std::uint64_t>, kWords> words{};
   };
   Slot slots_[2];
