@@ -2,8 +2,8 @@
 //   glider-sim run     --vehicle FILE --scenario FILE --out run.csv [--lcm-log run.lcmlog] [--plot DIR]
 //   glider-sim steady  --vehicle FILE (--glide-angle-deg X (--speed V | --m0 M) | --m0 M --rp1 R)
 //   glider-sim spiral  --vehicle FILE --rp1 R --mb M --rudder-deg D [--depth Z]
-// Bad input (files, values) exits 2 with a message naming what is wrong; a run whose integration
-// fails exits 1. Format of the scenario file: docs/simulation.md.
+// Bad input (files, values, options) exits 2 with a message naming what is wrong; a run whose
+// integration fails, or an output that cannot be written to its end, exits 1. Format of the scenario file: docs/simulation.md.
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -29,6 +29,7 @@
 #include "output.h"
 #include "runner.h"
 #include "scenario.h"
+#include "tools/cli_range.h"
 
 extern char** environ;
 
@@ -43,14 +44,25 @@ constexpr double kDeg = 180.0 / kPi;
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// An output that could not be written to its end (full disk, unwritable path): exit 1.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
-// A flat JSON object printed in insertion order.
+// Standard output flushed and checked: `glider-sim steady > /dev/full` must not exit 0.
+void finish_stdout() {
+  std::cout.flush();
+  if (!std::cout) throw OutputError("writing to standard output failed");
+}
+
+// A flat JSON object printed in insertion order. A steady state is a finite answer or none: a
+// non-finite field means the inputs have none, and print() refuses it instead of writing null.
 class Json {
  public:
   Json& num(const std::string& key, double v) {
     std::ostringstream s;
     if (std::isfinite(v)) s << std::setprecision(10) << v;
-    else s << "null";
+    else if (nonfinite_.empty()) nonfinite_ = key;
     items_.emplace_back(key, s.str());
     return *this;
   }
@@ -63,6 +75,8 @@ class Json {
     return *this;
   }
   void print(std::ostream& out) const {
+    if (!nonfinite_.empty())
+      throw InputError("no finite steady state for these inputs ('" + nonfinite_ + "' is not finite)");
     out << "{\n";
     for (std::size_t i = 0; i < items_.size(); ++i)
       out << "  \"" << items_[i].first << "\": " << items_[i].second << (i + 1 < items_.size() ? ",\n" : "\n");
@@ -71,6 +85,7 @@ class Json {
 
  private:
   std::vector<std::pair<std::string, std::string>> items_;
+  std::string nonfinite_;
 };
 
 model::VehicleParams load_vehicle(const std::string& path) {
@@ -124,6 +139,7 @@ int cmd_run(const RunArgs& a) {
   }
   std::ofstream csv(a.out);
   if (!csv) throw InputError("cannot write '" + a.out + "'");
+  // Output checked as it goes (a full disk stops the run) and to its end (flush and close).
   std::unique_ptr<sim::LcmLogWriter> log;
   if (!a.lcm_log.empty()) {
     try {
@@ -136,9 +152,13 @@ int cmd_run(const RunArgs& a) {
   const sim::RunSummary sum = sim::run_scenario(*plant, sc, [&](double t, const model::Plant& pl) {
     const sim::Sample s = sim::sample_of(t, pl);
     sim::write_csv_row(csv, s);
+    if (!csv) throw OutputError("writing '" + a.out + "' failed (disk full?)");
     if (log) log->write(s);
   });
+  csv.flush();
   csv.close();
+  if (!csv) throw OutputError("writing '" + a.out + "' failed (disk full?)");
+  if (log) log->close();
   log.reset();
 
   std::cout << std::fixed << std::setprecision(1);
@@ -157,7 +177,7 @@ int cmd_run(const RunArgs& a) {
               << "\n";
     return 1;
   }
-  std::cout.flush();
+  finish_stdout();
   if (!a.plot.empty()) return run_plot(a.out, a.plot);
   return 0;
 }
@@ -200,6 +220,7 @@ int cmd_steady(const SteadyArgs& a) {
   } catch (const model::SteadyGlideError& e) {
     throw InputError(e.what());
   }
+  finish_stdout();
   return 0;
 }
 
@@ -240,6 +261,7 @@ int cmd_spiral(const SpiralArgs& a) {
       .num("p", s.omega.x()).num("q", s.omega.y()).num("r", s.omega.z())
       .num("depth", a.depth).num("residual", s.residual);
   j.print(std::cout);
+  finish_stdout();
   return 0;
 }
 
@@ -262,20 +284,28 @@ int main(int argc, char** argv) {
   SteadyArgs steady;
   CLI::App* s = app.add_subcommand("steady", "steady wings-level glide (Leonard & Graver), as JSON");
   s->add_option("--vehicle", steady.vehicle, "vehicle file")->required()->check(CLI::ExistingFile);
-  s->add_option("--glide-angle-deg", steady.glide_angle_deg, "glide path angle xi, deg (< 0 descending)");
-  s->add_option("--speed", steady.speed, "speed through the water V, m/s (> 0)");
-  s->add_option("--m0", steady.m0, "net buoyancy m0, kg (> 0 heavy; with the glide angle only |m0| counts)");
-  s->add_option("--rp1", steady.rp1, "moving-mass position r_p1, m (with --m0: the glide these controls fly)");
-  s->add_option("--density", steady.density, "water density, kg/m^3 (default: the vehicle's nominal)");
+  s->add_option("--glide-angle-deg", steady.glide_angle_deg, "glide path angle xi, deg (< 0 descending)")
+      ->check(tools::finite_in(-90.0, 90.0, "deg"));
+  s->add_option("--speed", steady.speed, "speed through the water V, m/s (> 0)")
+      ->check(tools::finite_in(0.0, 10.0, "m/s", true));
+  s->add_option("--m0", steady.m0, "net buoyancy m0, kg (> 0 heavy; with the glide angle only |m0| counts)")
+      ->check(tools::finite_in(-1000.0, 1000.0, "kg"));
+  s->add_option("--rp1", steady.rp1, "moving-mass position r_p1, m (with --m0: the glide these controls fly)")
+      ->check(tools::finite_in(-10.0, 10.0, "m"));
+  s->add_option("--density", steady.density, "water density, kg/m^3 (default: the vehicle's nominal)")
+      ->check(tools::finite_in(900.0, 1250.0, "kg/m^3"));
   s->callback([&] { rc = cmd_steady(steady); });
 
   SpiralArgs spiral;
   CLI::App* sp = app.add_subcommand("spiral", "steady spiral at fixed controls, as JSON");
   sp->add_option("--vehicle", spiral.vehicle, "vehicle file")->required()->check(CLI::ExistingFile);
-  sp->add_option("--rp1", spiral.rp1, "moving-mass position r_p1, m")->required();
-  sp->add_option("--mb", spiral.mb, "ballast m_b, kg (> 0 heavy)")->required();
-  sp->add_option("--rudder-deg", spiral.rudder_deg, "rudder angle, deg (> 0 turns to starboard)")->required();
-  sp->add_option("--depth", spiral.depth, "depth of the spiral, m (default 50)");
+  sp->add_option("--rp1", spiral.rp1, "moving-mass position r_p1, m")->required()->check(tools::finite_in(-10.0, 10.0, "m"));
+  sp->add_option("--mb", spiral.mb, "ballast m_b, kg (> 0 heavy)")->required()->check(tools::finite_in(-1000.0, 1000.0, "kg"));
+  sp->add_option("--rudder-deg", spiral.rudder_deg, "rudder angle, deg (> 0 turns to starboard)")
+      ->required()
+      ->check(tools::finite_in(-90.0, 90.0, "deg"));
+  sp->add_option("--depth", spiral.depth, "depth of the spiral, m (default 50)")
+      ->check(tools::finite_in(0.0, 11000.0, "m"));
   sp->callback([&] { rc = cmd_spiral(spiral); });
 
   try {
@@ -286,6 +316,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "glider-sim: error: " << e.what() << "\n";
     return 2;
+  } catch (const OutputError& e) {
+    std::cerr << "glider-sim: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "glider-sim: error: " << e.what() << "\n";
     return 1;

@@ -53,6 +53,12 @@ LcmLogWriter::LcmLogWriter(const std::string& path) : log_(std::make_unique<lcm:
 
 LcmLogWriter::~LcmLogWriter() = default;
 
+void LcmLogWriter::close() {
+  FILE* f = log_->getFilePtr();
+  if (f == nullptr || std::fflush(f) != 0 || std::ferror(f) != 0)
+    throw std::runtime_error("writing the LCM log failed (disk full?)");
+}
+
 void LcmLogWriter::write(const Sample& s) {
   glider_msgs::vehicle_state_t m;
   m.utime = static_cast<int64_t>(std::llround(s.t * 1e6));

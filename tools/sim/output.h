@@ -50,6 +50,8 @@ class LcmLogWriter {
   LcmLogWriter(const LcmLogWriter&) = delete;
   LcmLogWriter& operator=(const LcmLogWriter&) = delete;
   void write(const Sample& s);
+  // Flushes and checks the file to its end; throws std::runtime_error if any write failed.
+  void close();
 
  private:
   std::unique_ptr<lcm::LogFile> log_;

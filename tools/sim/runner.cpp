@@ -2,10 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace glider::sim {
 
+namespace {
+
+// An initial actuator position the vehicle cannot have is refused, not clamped without a word.
+void check_initial(const std::optional<double>& x, double lo, double hi, const char* key, const char* unit) {
+  if (!x || (*x >= lo && *x <= hi)) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "initial_state.%s: value %.9g %s is outside the vehicle's range [%.9g, %.9g] %s", key,
+                *x, unit, lo, hi, unit);
+  throw std::invalid_argument(buf);
+}
+
+}  // namespace
+
 model::Plant make_plant(const model::VehicleParams& p, const Scenario& sc) {
+  check_initial(sc.initial_r_p1, p.moving_mass.r_p1_min, p.moving_mass.r_p1_max, "r_p1", "m");
+  check_initial(sc.initial_m_b, p.pump.m_b_min, p.pump.m_b_max, "m_b", "kg");
+  check_initial(sc.initial_delta_r, -p.rudder.limit, p.rudder.limit, "delta_r", "rad");
   model::IntegratorSettings st;
   st.method = sc.integrator;
   st.dt_max = sc.step;
