@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -52,6 +53,10 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
   std::vector<bool> numeric(header.size(), true);
   for (std::size_t j = 0; j < header.size(); ++j) {
     header[j] = trim(header[j]);
+    if (std::find(header.begin(), header.begin() + static_cast<std::ptrdiff_t>(j), header[j]) !=
+        header.begin() + static_cast<std::ptrdiff_t>(j)) {
+      throw std::runtime_error(source + ":1: column '" + header[j] + "' given twice");
+    }
     if (std::find(text_columns.begin(), text_columns.end(), header[j]) != text_columns.end()) {
       numeric[j] = false;
     } else {
@@ -84,6 +89,7 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
       }
       table.columns[header[j]].push_back(v);
     }
+    table.lines.push_back(static_cast<int>(line_no));
   }
   if (table.rows() == 0) throw std::runtime_error(source + ": no data rows after the header");
   return table;
@@ -115,28 +121,67 @@ std::vector<double> interpolate_finite(const std::vector<double>& t, const std::
   return out;
 }
 
-FlightSeries clean_series(FlightSeries s, std::size_t min_rows) {
+FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogRanges& r) {
   const std::size_t n = s.time_s.size();
   if (s.speed_mps.empty()) s.speed_mps.assign(n, kNaN);
   if (s.pressure_pa.size() != n || s.pitch_rad.size() != n || s.ballast_m3.size() != n ||
-      s.density_kgm3.size() != n || s.speed_mps.size() != n) {
+      s.density_kgm3.size() != n || s.speed_mps.size() != n || (!s.line.empty() && s.line.size() != n)) {
     throw std::runtime_error("flight log: columns of unequal length");
   }
+  const auto where = [&](std::size_t i) {
+    return s.line.empty() ? "sample " + std::to_string(i) : "line " + std::to_string(s.line[i]);
+  };
+  const auto fmt = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return std::string(buf);
+  };
+  // A finite value outside [lo, hi] refuses the log: the column is in another unit.
+  const auto check = [&](std::size_t i, double v, double lo, double hi, const char* column, const char* hint) {
+    if (std::isfinite(v) && !(v >= lo && v <= hi)) {
+      throw std::runtime_error("flight log: " + where(i) + ": column " + column + ": value " + fmt(v) +
+                               " is out of range [" + fmt(lo) + ", " + fmt(hi) + "] (" + hint + "); refused");
+    }
+  };
   FlightSeries out;
   double max_p = 0.0;
+  std::size_t last = 0;
   for (std::size_t i = 0; i < n; ++i) {
+    check(i, s.pitch_rad[i], -r.pitch_abs_max_rad, r.pitch_abs_max_rad, "pitch (rad)", "degrees given as radians?");
+    check(i, s.pressure_pa[i], r.pressure_min_pa, r.pressure_max_pa, "pressure (Pa)", "gauge pressure in Pa");
+    check(i, s.ballast_m3[i], -r.ballast_abs_max_m3, r.ballast_abs_max_m3, "ballast (m^3)", "cc not converted to m^3?");
+    check(i, s.density_kgm3[i], r.density_min, r.density_max, "density (kg/m^3)", "in-situ sea water");
+    check(i, s.speed_mps[i], 0.0, r.speed_max_mps, "speed (m/s)", "speed through the water");
     if (!std::isfinite(s.time_s[i]) || !std::isfinite(s.pressure_pa[i]) ||
         !std::isfinite(s.pitch_rad[i]) || !std::isfinite(s.ballast_m3[i]) ||
-        !std::isfinite(s.density_kgm3[i]) || s.density_kgm3[i] <= 0.0) {
+        !std::isfinite(s.density_kgm3[i])) {
+      ++out.dropped_incomplete;
       continue;
     }
-    if (!out.time_s.empty() && s.time_s[i] <= out.time_s.back()) continue;
+    if (!out.time_s.empty()) {
+      const double prev = out.time_s.back();
+      if (s.time_s[i] < prev) {
+        throw std::runtime_error("flight log: " + where(i) + ": time " + fmt(s.time_s[i]) + " s goes back from " +
+                                 fmt(prev) + " s at " + where(last) + "; refused (sort the log or fix its clock)");
+      }
+      if (s.time_s[i] == prev) {
+        ++out.dropped_repeated_time;
+        continue;
+      }
+      if (s.time_s[i] - prev > r.max_time_gap_s) {
+        throw std::runtime_error("flight log: " + where(i) + ": time " + fmt(s.time_s[i]) + " s is " +
+                                 fmt(s.time_s[i] - prev) + " s after the previous sample (" + where(last) +
+                                 "), more than " + fmt(r.max_time_gap_s) + " s; refused (a bad timestamp?)");
+      }
+    }
+    last = i;
     out.time_s.push_back(s.time_s[i]);
     out.pressure_pa.push_back(s.pressure_pa[i]);
     out.pitch_rad.push_back(s.pitch_rad[i]);
     out.ballast_m3.push_back(s.ballast_m3[i]);
     out.density_kgm3.push_back(s.density_kgm3[i]);
     out.speed_mps.push_back(s.speed_mps[i]);
+    if (!s.line.empty()) out.line.push_back(s.line[i]);
     max_p = std::max(max_p, s.pressure_pa[i]);
   }
   if (out.size() < min_rows) {

@@ -5,7 +5,8 @@
 // caller's job (model/ does no file I/O).
 //
 // Units and signs (SI inside):
-//   time_s          s, strictly increasing (duplicates are dropped by make_series)
+//   time_s          s, increasing: clean_series drops a repeated time (counted) and refuses one
+//                   going back or jumping more than a day from its neighbour (line in the message)
 //   pressure_pa     Pa, gauge (0 at the surface)
 //   pitch_rad       rad, > 0 nose up (already corrected for any known sensor scale/offset)
 //   ballast_m3      m^3 of buoyancy-engine volume, > 0 more buoyant (Slocum ballast_cc * 1e-6)
@@ -27,19 +28,35 @@ inline constexpr double kGravity = 9.81;  // m/s^2, as in the Slocum / Seaglider
 struct CsvTable {
   std::vector<std::string> names;
   std::map<std::string, std::vector<double>> columns;
+  std::vector<int> lines;  // source line (1-based) of each row, for messages
   std::size_t rows() const;
   bool has(const std::string& name) const { return columns.count(name) > 0; }
   // Throws std::runtime_error "<what>: column '<name>' missing (have: ...)".
   const std::vector<double>& at(const std::string& name, const std::string& what) const;
 };
-// Reads a header line and numeric rows. Non-numeric columns (e.g. a text phase) are allowed when
+// Reads a header line and numeric rows; a column name given twice is refused. Non-numeric columns (e.g. a text phase) are allowed when
 // listed in text_columns and are then skipped. source names the input in error messages.
 CsvTable parse_csv(std::istream& in, const std::string& source,
                    const std::vector<std::string>& text_columns = {});
 
 struct FlightSeries {
   std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps;
+  std::vector<int> line;  // optional: source line of each sample (CsvTable::lines), for messages
+  // What clean_series dropped, for the caller's summary (a log is never shortened silently).
+  std::size_t dropped_incomplete = 0;      // a NaN in time, pressure, pitch, ballast or density
+  std::size_t dropped_repeated_time = 0;   // the same time as the sample before
   std::size_t size() const { return time_s.size(); }
+};
+
+// Physical ranges clean_series holds each column to (SI). Outside them the column is in another
+// unit (pitch in degrees, ballast in cc, pressure in dbar) and the log is refused naming it.
+struct FlightLogRanges {
+  double pitch_abs_max_rad = 1.5707963267948966;  // 90 deg
+  double pressure_min_pa = -2.0e5, pressure_max_pa = 1.2e8;  // gauge; 12 km of sea water
+  double ballast_abs_max_m3 = 0.01;               // 10 l of buoyancy engine
+  double density_min = 900.0, density_max = 1250.0;
+  double speed_max_mps = 10.0;
+  double max_time_gap_s = 86400.0;                // more than a day between samples: a bad stamp
 };
 
 // Linear interpolation of (t, v) at tq over the finite samples of v; outside the range of those
@@ -47,10 +64,12 @@ struct FlightSeries {
 std::vector<double> interpolate_finite(const std::vector<double>& t, const std::vector<double>& v,
                                        const std::vector<double>& tq);
 
-// Checks lengths and finiteness and drops rows whose time does not increase or whose pressure,
-// pitch, ballast or density is NaN. Throws std::runtime_error with a clear message when fewer
-// than min_rows remain or when the log holds no dive (pressure never exceeds 3 dbar).
-FlightSeries clean_series(FlightSeries s, std::size_t min_rows = 50);
+// Checks lengths, units and time order. Drops (and counts) rows with a NaN in time, pressure,
+// pitch, ballast or density and rows repeating the previous time. Throws std::runtime_error naming
+// the line (or sample) and column for a value outside FlightLogRanges, a time going back, or a
+// time more than max_time_gap_s after the previous one; and when fewer than min_rows remain or
+// the log holds no dive (pressure never exceeds 3 dbar).
+FlightSeries clean_series(FlightSeries s, std::size_t min_rows = 50, const FlightLogRanges& ranges = {});
 
 // Derived signals on the series' time base.
 struct FlightDerived {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <optional>
@@ -52,6 +53,28 @@ const std::map<std::string, std::pair<std::string, double>> kKinematic{
     {"V", {"V", 1.0}},             {"p", {"p", 1.0}},
     {"q", {"q", 1.0}},             {"r", {"r", 1.0}},
     {"delta_r", {"delta_r", 1.0}}, {"delta_r_deg", {"delta_r", kDegToRad}}};
+
+// Physical range of each column (SI after the _deg conversion): a tow tank or a CFD campaign of
+// a glider, generously. An angle in radians beyond 90 deg is a column of degrees named wrongly.
+struct ColumnRange {
+  double lo, hi;
+  const char* unit;
+};
+ColumnRange range_of(const std::string& quantity) {
+  constexpr double kHalfPi = 1.57079632679489661923;
+  if (quantity == "alpha" || quantity == "beta" || quantity == "delta_r") return {-kHalfPi, kHalfPi, "rad"};
+  if (quantity == "V") return {0.0, 20.0, "m/s"};
+  if (quantity == "p" || quantity == "q" || quantity == "r") return {-10.0, 10.0, "rad/s"};
+  if (quantity.size() >= 2 && (quantity[0] == 'M' || quantity[0] == 'T')) return {-1e6, 1e6, "N m"};
+  return {-1e6, 1e6, "N"};
+}
+
+std::string range_text(double v, const ColumnRange& r, bool lo_open) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "value %.9g %s is out of range %c%.9g, %.9g] %s", v, r.unit, lo_open ? '(' : '[',
+                r.lo, r.hi, r.unit);
+  return buf;
+}
 
 }  // namespace
 
@@ -105,7 +128,13 @@ RunsTable parse_runs_csv(std::istream& in, const std::string& source) {
           if (load_index.count(h)) fail(n, "column '" + h + "' given twice");
           load_index[h] = i;
         } else {
-          table.ignored_columns.push_back(h);
+          // An unknown column is refused: a misspelt optional one (delta_r_dge) would otherwise be
+          // taken as zero without a word.
+          std::string known;
+          for (const auto& kv : kKinematic) known += kv.first + ", ";
+          for (const auto& c : kBodyColumns) known += c + ", ";
+          for (const auto& c : kFlowColumns) known += c + (c == "T3" ? "" : ", ");
+          fail(n, "unknown column '" + h + "' (known: " + known + ")");
         }
       }
       const auto has_all = [&](const std::vector<std::string>& cols) {
@@ -150,9 +179,19 @@ RunsTable parse_runs_csv(std::istream& in, const std::string& source) {
     };
     Run run;
     run.line = n;
+    const auto in_range = [&](std::size_t i, const std::string& quantity, double v) {
+      const ColumnRange r = range_of(quantity);
+      const bool lo_open = quantity == "V";  // a speed through the water > 0
+      if (!((lo_open ? v > r.lo : v >= r.lo) && v <= r.hi)) {
+        const bool deg = header[i].size() > 4 && header[i].compare(header[i].size() - 4, 4, "_deg") == 0;
+        fail(n, "column '" + header[i] + "': " + range_text(v, r, lo_open) +
+                    (r.unit == std::string("rad") && !deg ? " (degrees? name the column " + header[i] + "_deg)" : ""));
+      }
+      return v;
+    };
     const auto kin = [&](const char* name, double& dst) {
       const auto it = kin_index.find(name);
-      if (it != kin_index.end()) dst = value(it->second) * kin_factor[name];
+      if (it != kin_index.end()) dst = in_range(it->second, name, value(it->second) * kin_factor[name]);
     };
     kin("alpha", run.alpha);
     kin("beta", run.beta);
@@ -161,11 +200,12 @@ RunsTable parse_runs_csv(std::istream& in, const std::string& source) {
     kin("q", run.q);
     kin("r", run.r);
     kin("delta_r", run.delta_r);
-    if (!(run.V > 0.0)) fail(n, "column 'V': the speed must be > 0 m/s");
     const auto& cols = table.frame == ForceFrame::kBody ? kBodyColumns : kFlowColumns;
     for (int k = 0; k < 3; ++k) {
-      run.force(k) = value(load_index[cols[static_cast<std::size_t>(k)]]);
-      run.moment(k) = value(load_index[cols[static_cast<std::size_t>(k + 3)]]);
+      const std::string& fc = cols[static_cast<std::size_t>(k)];
+      const std::string& mc = cols[static_cast<std::size_t>(k + 3)];
+      run.force(k) = in_range(load_index[fc], fc, value(load_index[fc]));
+      run.moment(k) = in_range(load_index[mc], mc, value(load_index[mc]));
     }
     table.runs.push_back(run);
   }

@@ -31,12 +31,13 @@ struct Run {
 struct RunsTable {
   ForceFrame frame = ForceFrame::kBody;
   std::vector<Run> runs;
-  std::vector<std::string> ignored_columns;  // header names that are not ours
 };
 
 // Parses the CSV. `source` names the input in messages. Throws std::invalid_argument with the
-// source, the line number and the column for: an unknown frame, missing columns, a non-numeric
-// or non-finite value, a row with the wrong number of fields, V <= 0, no data rows.
+// source, the line number and the column for: an unknown frame, an unknown or missing column, a
+// column given twice, a non-numeric or non-finite value, a value outside its physical range (the
+// range in the message; an angle column in radians holding degrees is caught so), a row with the
+// wrong number of fields, no data rows.
 RunsTable parse_runs_csv(std::istream& in, const std::string& source);
 
 // Eq. 21-22 quantities of one run in the flow frame: D, SF, L (N) and T1, T2, T3 (N m). Body-frame

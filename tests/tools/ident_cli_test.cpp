@@ -95,7 +95,8 @@ TEST(IdentCli, CoefficientsOnTheShippedSampleAndFragmentLoads) {
 TEST(IdentCli, BadInputExitsTwoWithAMessage) {
   auto r = run("coefficients --runs /nonexistent/runs.csv");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("cannot open runs file"), std::string::npos) << r.output;
+  // The strict reader names the file and the reason (was "cannot open runs file").
+  EXPECT_NE(r.output.find("cannot read '/nonexistent/runs.csv'"), std::string::npos) << r.output;
 
   const std::string bad = tmp("bad.csv");
   std::ofstream(bad) << "# frame: body\nalpha,beta,V,Fx,Fy,Fz,Mx,My,Mz\n0,0,0.5,1,0,2,0,0,0\n0,zz,0.5,1,0,2,0,0,0\n";

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "model/identification/coefficient_fit.h"
 #include "model/identification/runs_table.h"
 #include "model/vehicle_params.h"
+#include "model/yaml_strict.h"
+#include "tools/cli_range.h"
 
 namespace glider::ident {
 
@@ -88,7 +91,8 @@ void write_fragment(const std::string& path, const CoefficientsOptions& o, const
       f << fmt::format("  {}: {{value: {:.8g}, unit: {}}}   # {}\n", c.name, c.value, c.unit, note);
     }
   }
-  if (!f) throw std::runtime_error("error writing '" + path + "'");
+  f.close();  // checked to the end: a full disk shows at the flush
+  if (!f) throw std::runtime_error("error writing '" + path + "' (disk full?)");
 }
 
 void synthesize(const CoefficientsOptions& o) {
@@ -122,7 +126,8 @@ void synthesize(const CoefficientsOptions& o) {
                   "Campaign like the paper's SolidWorks Flow Simulation study at V = {} m/s: alpha and beta sweeps\n"
                   "(-20..20 deg), rotating runs (p, q, r) and rudder runs. Angles rad, rates rad/s, V m/s, N, N m.",
                   o.synthesize, o.vehicle, o.noise, o.seed, o.frame, o.noise, c.V));
-  if (!f) throw std::runtime_error("error writing '" + o.synthesize + "'");
+  f.close();
+  if (!f) throw std::runtime_error("error writing '" + o.synthesize + "' (disk full?)");
   fmt::print("wrote {} ({} runs, frame {})\n", o.synthesize, t.runs.size(), o.frame);
 }
 
@@ -133,8 +138,8 @@ void run(const CoefficientsOptions& o) {
   }
   if (o.runs.empty()) throw std::runtime_error("--runs FILE is required (or --synthesize OUT --vehicle FILE)");
   const gi::FitOptions fo = fit_options(o);
-  std::ifstream in(o.runs);
-  if (!in) throw std::runtime_error("cannot open runs file '" + o.runs + "'");
+  // A regular file of sane size only (a device or a huge file is refused before it is read).
+  std::istringstream in(glider::model::strict::read_regular_file(o.runs));
   gi::RunsTable table;
   gi::CoefficientFit fit;
   try {
@@ -145,11 +150,6 @@ void run(const CoefficientsOptions& o) {
   }
   fmt::print("glider-ident coefficients: {} ({} runs, frame {}, {} weighting)\n", o.runs, table.runs.size(),
              table.frame == gi::ForceFrame::kBody ? "body" : "flow", o.weighting);
-  if (!table.ignored_columns.empty()) {
-    std::string cols;
-    for (const auto& c : table.ignored_columns) cols += (cols.empty() ? "" : ", ") + c;
-    fmt::print("ignored columns: {}\n", cols);
-  }
   fmt::print("\n{:<4} {:<11} {:>12} {:>10} {:<11} {:>10} {:>9}\n", "eq", "coefficient", "estimate", "sigma", "unit",
              "Table 4", "diff/sig");
   for (const auto& eq : fit.equations) {
@@ -190,10 +190,12 @@ void add_coefficients_command(CLI::App& app) {
   cmd->add_option("--out", opts->out, "write a vehicle-file fragment (YAML hydro: section) here");
   cmd->add_option("--fix", opts->fix, "KEY=VALUE: take a coefficient as known instead of fitting it (repeatable)");
   cmd->add_option("--weighting", opts->weighting, "relative (default: errors proportional to the loads) or uniform");
-  cmd->add_option("--max-condition", opts->max_condition, "refuse designs worse conditioned than this (default 1e6)");
+  cmd->add_option("--max-condition", opts->max_condition, "refuse designs worse conditioned than this (default 1e6)")
+      ->check(glider::tools::finite_in(1.0, 1e16));
   cmd->add_option("--synthesize", opts->synthesize, "instead of fitting, write a synthetic campaign CSV here");
   cmd->add_option("--vehicle", opts->vehicle, "with --synthesize: vehicle file whose hydro coefficients to use");
-  cmd->add_option("--noise", opts->noise, "with --synthesize: relative 1-sigma noise (default 0.01)");
+  cmd->add_option("--noise", opts->noise, "with --synthesize: relative 1-sigma noise (default 0.01)")
+      ->check(glider::tools::finite_in(0.0, 1.0));
   cmd->add_option("--seed", opts->seed, "with --synthesize: random seed (default 1)");
   cmd->add_option("--frame", opts->frame, "with --synthesize: body (default) or flow");
   cmd->callback([opts] { run(*opts); });

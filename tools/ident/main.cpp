@@ -1,5 +1,6 @@
 // glider-ident: identification of the hydrodynamic parameters (paper section 4) and of the
 // steady-flight model from flight logs.
+#include <cstdio>
 #include <exception>
 #include <iostream>
 
@@ -21,6 +22,12 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "glider-ident: error: " << e.what() << "\n";
     return 2;
+  }
+  // Standard output checked to the end (`glider-ident ... > /dev/full` must not exit 0).
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "glider-ident: error: writing to standard output failed\n";
+    return 1;
   }
   return 0;
 }
