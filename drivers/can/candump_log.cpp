@@ -1,7 +1,10 @@
 #include "drivers/can/candump_log.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace glider::drivers {
@@ -82,9 +85,14 @@ bool parse_candump_line(std::string_view line, CandumpRecord& out, std::string* 
   const std::size_t dot = stamp.find('.');
   if (dot == std::string_view::npos || dot == 0 || stamp.size() - dot - 1 != 6)
     return fail(error, "timestamp is not seconds.microseconds (6 decimals)");
+  // Seconds such that sec * 1e6 + 999999 fits the int64 microsecond timestamp; more is refused
+  // (it overflowed before: signed overflow, a made-up time).
+  constexpr std::int64_t kMaxSec = (std::numeric_limits<std::int64_t>::max() - 999999) / 1000000;
   std::int64_t sec = 0;
   for (std::size_t i = 0; i < dot; ++i) {
     if (stamp[i] < '0' || stamp[i] > '9') return fail(error, "timestamp has a non-digit");
+    if (sec > (kMaxSec - (stamp[i] - '0')) / 10)
+      return fail(error, "timestamp does not fit the 64-bit microsecond time (seconds > 9223372036854)");
     sec = sec * 10 + (stamp[i] - '0');
   }
   std::int64_t usec = 0;
@@ -113,6 +121,11 @@ bool parse_candump_line(std::string_view line, CandumpRecord& out, std::string* 
     raw = (raw << 4) | static_cast<std::uint32_t>(v);
   }
   CanFrame f;
+  // candump writes a 29-bit identifier as 8 digits without the EFF flag, and a remote frame with
+  // 'R', not the RTR flag: an 8-digit identifier with either flag bit set is not its output, and
+  // dropping the bit would change the frame. Refused, never dropped.
+  if (id_text.size() == 8 && (raw & (kCanEffFlag | kCanRtrFlag)))
+    return fail(error, "identifier has the EFF or RTR flag bit (0x80000000 / 0x40000000) set");
   if (id_text.size() == 3) {
     if (raw > kCanSffMask) return fail(error, "11-bit identifier above 0x7FF");
     f.id = raw;
@@ -171,6 +184,7 @@ CandumpLogWriter::~CandumpLogWriter() {
 }
 
 bool CandumpLogWriter::write(const CanFrame& frame) {
+  if (!file_) return false;
   char stamp[32];
   char body[32];
   format_stamp(stamp, frame.timestamp_us + epoch_offset_us_);
@@ -179,29 +193,58 @@ bool CandumpLogWriter::write(const CanFrame& frame) {
 }
 
 std::vector<CandumpRecord> read_candump_log(const std::string& path) {
+  // A regular file only: a device (or a FIFO) would never end.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw std::runtime_error("candump log: cannot open '" + path + "': " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw std::runtime_error("candump log: '" + path + "' is not a regular file");
   std::FILE* f = std::fopen(path.c_str(), "r");
   if (!f) throw std::runtime_error("candump log: cannot open '" + path + "': " + std::strerror(errno));
   std::vector<CandumpRecord> out;
-  char line[256];
+  // Whole lines of any length: a fixed buffer split a long line and parsed its tail as a frame.
+  // A frame line is < 80 characters; one longer than kMaxLine is refused without being stored.
+  constexpr std::size_t kMaxLine = 4096;
+  std::string line;
   int number = 0;
-  while (std::fgets(line, sizeof line, f)) {
+  bool eof = false;
+  while (!eof) {
+    line.clear();
+    bool too_long = false;
+    int c = 0;
+    while ((c = std::fgetc(f)) != EOF && c != '\n') {
+      if (line.size() < kMaxLine) line.push_back(static_cast<char>(c));
+      else too_long = true;
+    }
+    eof = c == EOF;
+    if (eof && line.empty()) break;
     ++number;
-    std::string_view text(line);
+    const auto bad = [&](const std::string& why) {
+      std::fclose(f);
+      throw std::runtime_error("candump log '" + path + "' line " + std::to_string(number) + ": " + why);
+    };
+    if (too_long) bad("longer than " + std::to_string(kMaxLine) + " characters");
+    if (line.find('\0') != std::string::npos) bad("contains a NUL byte");
+    const std::string_view text(line);
     if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) continue;
     CandumpRecord r;
     std::string why;
-    if (!parse_candump_line(text, r, &why)) {
-      std::fclose(f);
-      throw std::runtime_error("candump log '" + path + "' line " + std::to_string(number) + ": " + why);
-    }
+    if (!parse_candump_line(text, r, &why)) bad(why);
     out.push_back(std::move(r));
   }
+  const bool read_error = std::ferror(f) != 0;
   std::fclose(f);
+  if (read_error) throw std::runtime_error("candump log '" + path + "': read error");
   return out;
 }
 
-void CandumpLogWriter::flush() {
-  if (file_) std::fflush(file_);
+bool CandumpLogWriter::flush() { return file_ != nullptr && std::fflush(file_) == 0 && std::ferror(file_) == 0; }
+
+bool CandumpLogWriter::close() {
+  if (!file_) return false;
+  const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  return ok && closed;
 }
 
 }  // namespace glider::drivers

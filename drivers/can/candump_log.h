@@ -25,7 +25,9 @@ struct CandumpRecord {
 };
 
 // Parses one line. Returns false (and a reason in *error if given) for anything that is not a
-// classic CAN frame in candump log format; CAN FD lines ("##") are refused.
+// classic CAN frame in candump log format; CAN FD lines ("##") are refused, and so are a timestamp
+// that does not fit the int64 microsecond time and an 8-digit identifier carrying the EFF or RTR
+// flag bit (candump writes neither; the error flag 0x20000000 is kept as an error frame).
 bool parse_candump_line(std::string_view line, CandumpRecord& out, std::string* error = nullptr);
 
 // Appends frames to a log file. Opening happens at configuration time and throws
@@ -37,7 +39,9 @@ class CandumpLogWriter {
   CandumpLogWriter(const CandumpLogWriter&) = delete;
   CandumpLogWriter& operator=(const CandumpLogWriter&) = delete;
   bool write(const CanFrame& frame);
-  void flush();
+  // Both return false if any write so far failed (a full disk shows at the flush, not the write).
+  bool flush();
+  bool close();  // flush and close; write() after it returns false
 
  private:
   std::FILE* file_ = nullptr;
@@ -45,8 +49,9 @@ class CandumpLogWriter {
   std::int64_t epoch_offset_us_;
 };
 
-// Reads a whole log (configuration or analysis time). Throws std::runtime_error naming the file and
-// the line number of the first bad line. Blank lines are skipped.
+// Reads a whole log (configuration or analysis time), a regular file only, lines of any length
+// (longer than 4096 characters refused). Throws std::runtime_error naming the file and the line
+// number of the first bad line. Blank lines are skipped.
 std::vector<CandumpRecord> read_candump_log(const std::string& path);
 
 }  // namespace glider::drivers
