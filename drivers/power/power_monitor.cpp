@@ -31,6 +31,12 @@ bool PowerMonitor::handle(const CanFrame& f) {
     if (!accept_decode(proto::decode_heartbeat(proto::NodeId::kPower, f, h), health_.crc_errors,
                        health_.malformed))
       return true;
+    if (h.version != proto::kProtocolVersion) {
+      ++health_.malformed;
+      ++health_.version_mismatch;
+      health_.node_version = h.version;
+      return true;
+    }
     liveness_.on_heartbeat(f.timestamp_us);
     health_.state = h.state;
     health_.faults = h.faults;

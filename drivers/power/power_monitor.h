@@ -1,7 +1,9 @@
 #pragma once
 // The host side of the power node (docs/can_protocol.md): battery voltage [V], current [A]
 // (> 0 discharging), remaining charge [Ah], leak probes, the node's faults and state, and
-// staleness like the actuator links. Never throws after construction.
+// staleness like the actuator links. A heartbeat of a protocol version it does not speak is
+// refused as the actuator links refuse it (counted, the node not taken as alive). Never throws
+// after construction.
 #include <cstdint>
 
 #include "drivers/can/actuator_protocol.h"
@@ -34,7 +36,9 @@ struct PowerHealth {
   bool status_stale = true;
   bool heartbeat_stale = true;
   std::uint64_t crc_errors = 0;
-  std::uint64_t malformed = 0;
+  std::uint64_t malformed = 0;          // includes a heartbeat of another protocol version
+  std::uint64_t version_mismatch = 0;   // heartbeats of a protocol version we do not speak
+  std::uint8_t node_version = 0;        // the version of the last such heartbeat (0: none)
   std::uint64_t status_gaps = 0;
 };
 

@@ -1,4 +1,5 @@
 #include "drivers/sensors/icm20948.h"
+
 #include "drivers/byte_order.h"
 
 #include <algorithm>
@@ -127,6 +128,52 @@ void Icm20948::restart(std::int64_t backoff_us) {
   bank_ = -1;
   consecutive_errors_ = 0;
   next_due_us_ = clock_.now_us() + backoff_us;
+}
+
+bool Icm20948::plausible(const ImuSample& s, bool fresh_temperature) {
+  bool ok = true;
+  bool saturated = false;
+  for (const std::int16_t v : s.raw) saturated |= v == INT16_MAX || v == INT16_MIN;
+  if (saturated) {
+    ++health_.saturated;
+    ok = false;
+  }
+  if (fresh_temperature && !(s.temperature_degc >= -40.0 && s.temperature_degc <= 85.0)) {
+    ++health_.temperature_invalid;
+    ok = false;
+  }
+  bool any_moved = false;
+  for (std::size_t a = 0; a < 6; ++a) {
+    if (s.raw[a] == last_raw_[a]) {
+      ++constant_count_[a];
+    } else {
+      constant_count_[a] = 0;
+      any_moved = true;
+    }
+    last_raw_[a] = s.raw[a];
+  }
+  if (any_moved) {  // all axes constant is "frozen", judged above the driver
+    std::uint8_t mask = 0;
+    for (std::size_t a = 0; a < 6; ++a) {
+      if (constant_count_[a] >= config_.max_constant_samples) mask = static_cast<std::uint8_t>(mask | (1u << a));
+    }
+    health_.constant_axes = mask;
+  }
+  if (health_.constant_axes != 0) ok = false;
+  if (ok) {
+    consecutive_invalid_ = 0;
+    health_.faulty = false;
+    return true;
+  }
+  ++health_.invalid_samples;
+  ++health_.discarded;
+  if (++consecutive_invalid_ >= config_.max_consecutive_invalid) {
+    if (!health_.faulty) ++health_.faults;
+    health_.faulty = true;
+    consecutive_invalid_ = 0;
+    restart(config_.retry_backoff_us);
+  }
+  return false;
 }
 
 void Icm20948::fail(I2cStatus status) {
@@ -397,6 +444,7 @@ int Icm20948::read_burst() {
     ++health_.discarded;
     return 0;
   }
+  if (!plausible(out, /*fresh_temperature=*/true)) return 0;
   latest_ = out;
   ++health_.samples;
   return 1;
@@ -480,6 +528,10 @@ int Icm20948::read_fifo() {
     smp.magnetic_field_t = last_field_t_;
     smp.mag_fresh = (out == 0) && fresh_mag;
     rotate_to_body(smp);
+    if (!plausible(smp, /*fresh_temperature=*/false)) {
+      if (health_.state != Icm20948State::kRead) break;  // became faulty: reset
+      continue;
+    }
     ++out;
   }
   if (out > 0) {

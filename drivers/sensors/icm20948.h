@@ -50,6 +50,13 @@ struct Icm20948Config {
   std::int64_t reset_wait_us = 20000;     // after DEVICE_RESET, before WHO_AM_I
   std::int64_t mag_reset_wait_us = 2000;  // after the AK09916 soft reset
   std::int64_t retry_backoff_us = 20000;
+  // Plausibility (a sample failing it is discarded and counted): no axis at the int16 rail
+  // (saturated: the true value is beyond the range), the die temperature inside the rated
+  // -40..85 degC, and no single axis constant for max_constant_samples while the others move (a
+  // dead axis; real data carry several LSB of noise; all axes constant is the frozen detector's
+  // case in firmware/sensor_io.h). max_consecutive_invalid in a row: faulty, and a reset.
+  int max_constant_samples = 50;
+  int max_consecutive_invalid = 10;
   // Chip-to-body rotation applied to every sample's rate, force and field (imu_mounting.h);
   // identity by default. Validated by the constructor (throws std::invalid_argument).
   ImuMounting mounting;
@@ -69,6 +76,12 @@ struct Icm20948Health {
   std::uint64_t mag_overflows = 0;   // ST2 HOFL
   std::uint64_t fifo_overflows = 0;
   std::uint64_t resets = 0;
+  std::uint64_t saturated = 0;             // samples with an axis at the int16 rail
+  std::uint64_t temperature_invalid = 0;   // die temperature outside -40..85 degC
+  std::uint64_t invalid_samples = 0;       // discarded by the plausibility check (any reason)
+  std::uint8_t constant_axes = 0;          // bit a (accel x y z, gyro x y z): axis a stuck
+  bool faulty = false;                     // persistent invalid samples (until a valid one)
+  std::uint64_t faults = 0;                // times it became faulty
   I2cStatus last_bus_error = I2cStatus::kOk;
 };
 
@@ -112,6 +125,7 @@ class Icm20948 {
   bool start_reading();
   void decode_aux(const std::uint8_t* bytes, ImuSample& s);
   void rotate_to_body(ImuSample& s) const;
+  bool plausible(const ImuSample& s, bool fresh_temperature);
 
   bool via_master() const { return config_.magnetometer && !config_.mag_bypass; }
   bool read_mag_direct(std::uint8_t* st1_to_st2);
@@ -135,6 +149,9 @@ class Icm20948 {
   std::int64_t sample_period_us_ = 10000;
   std::int64_t last_fifo_utime_ = 0;
   bool have_fifo_time_ = false;
+  std::array<std::int16_t, 6> last_raw_{};
+  std::array<int, 6> constant_count_{};
+  int consecutive_invalid_ = 0;
 };
 
 }  // namespace glider::drivers

@@ -83,6 +83,13 @@ bool Ms5837::poll() {
         next_due_us_ = clock_.now_us() + config_.bad_prom_backoff_us;
         return false;
       }
+      if (!ms5837_prom_plausible(prom)) {
+        // Passes the CRC (all zeros does) but no chip has these coefficients: refused, retried.
+        ++health_.implausible_prom;
+        health_.state = Ms5837State::kReset;
+        next_due_us_ = clock_.now_us() + config_.bad_prom_backoff_us;
+        return false;
+      }
       prom_ = prom;
       health_.prom_valid = true;
       consecutive_errors_ = 0;
@@ -134,6 +141,24 @@ bool Ms5837::poll() {
       }
       consecutive_errors_ = 0;
       const Ms5837Compensated c = ms5837_compensate(prom_, d1, d2_);
+      ++cycle_;
+      health_.state = (cycle_ % config_.temperature_every_n == 0) ? Ms5837State::kStartD2
+                                                                   : Ms5837State::kStartD1;
+      next_due_us_ = clock_.now_us();
+      if (c.pressure_deci_mbar < kMs5837MinPressureDeciMbar || c.pressure_deci_mbar > kMs5837MaxPressureDeciMbar ||
+          c.temp_centi_degc < kMs5837MinTempCentiDegc || c.temp_centi_degc > kMs5837MaxTempCentiDegc) {
+        // Outside the rated range (a saturated ADC, a corrupted reading): not a measurement.
+        ++health_.invalid_samples;
+        if (++consecutive_invalid_ >= config_.max_consecutive_invalid) {
+          if (!health_.faulty) ++health_.faults;
+          health_.faulty = true;
+          consecutive_invalid_ = 0;
+          health_.state = Ms5837State::kReset;  // the PROM may be what went wrong
+        }
+        return false;
+      }
+      consecutive_invalid_ = 0;
+      health_.faulty = false;
       sample_.utime = conversion_start_us_ + ms5837_conversion_time_us(config_.osr) / 2;
       sample_.pressure_deci_mbar = c.pressure_deci_mbar;
       sample_.temp_centi_degc = c.temp_centi_degc;
@@ -142,10 +167,6 @@ bool Ms5837::poll() {
       sample_.d1 = d1;
       sample_.d2 = d2_;
       ++health_.samples;
-      ++cycle_;
-      health_.state = (cycle_ % config_.temperature_every_n == 0) ? Ms5837State::kStartD2
-                                                                   : Ms5837State::kStartD1;
-      next_due_us_ = clock_.now_us();
       return true;
     }
   }

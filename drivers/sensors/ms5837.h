@@ -4,11 +4,14 @@
 // does at most one bus transaction and says when it wants to be called again (next_due_us()), so
 // the I/O thread can interleave IMU reads with the 0.6-18 ms conversion waits.
 //
-// Cycle: reset -> PROM (CRC-4 checked; a bad PROM is refused and retried after a back-off) ->
+// Cycle: reset -> PROM (CRC-4 and plausibility checked; a bad PROM is refused and the reset and
+// PROM read retried after a back-off) ->
 // [convert D2 -> read ADC] every temperature_every_n cycles -> convert D1 -> read ADC ->
 // compensate (first and second order, ms5837_math.h) -> sample. An ADC read that returns 0 came
 // too early (the chip answers 0 while converting, and the running conversion is then wrong):
-// it is counted and the cycle restarts.
+// it is counted and the cycle restarts. A compensated pressure or temperature outside the rated
+// range is no sample: counted, not returned; max_consecutive_invalid of them in a row make the
+// sensor faulty (health().faulty, for the supervisor) and reset it. A valid sample clears it.
 #include <cstdint>
 
 #include "drivers/clock.h"
@@ -32,6 +35,7 @@ struct Ms5837Config {
   std::int64_t retry_backoff_us = 10000;
   std::int64_t bad_prom_backoff_us = 500000;
   int max_consecutive_errors = 5;    // then reset the chip
+  int max_consecutive_invalid = 5;   // out-of-range samples in a row: faulty, then reset
 };
 
 enum class Ms5837State : std::uint8_t {
@@ -48,7 +52,11 @@ struct Ms5837Health {
   bool prom_valid = false;
   std::uint64_t samples = 0;
   std::uint64_t early_reads = 0;  // ADC read returned 0
-  std::uint64_t crc_errors = 0;   // PROM refused
+  std::uint64_t crc_errors = 0;   // PROM refused: CRC-4 wrong
+  std::uint64_t implausible_prom = 0;  // PROM refused: CRC right, coefficients no real chip has
+  std::uint64_t invalid_samples = 0;   // compensated P or TEMP outside the rated range
+  bool faulty = false;            // max_consecutive_invalid invalid samples in a row (until a valid one)
+  std::uint64_t faults = 0;       // times it became faulty
   std::uint64_t bus_errors = 0;
   std::uint64_t resets = 0;
   I2cStatus last_bus_error = I2cStatus::kOk;
@@ -86,6 +94,7 @@ class Ms5837 {
   bool have_d2_ = false;
   int cycle_ = 0;
   int consecutive_errors_ = 0;
+  int consecutive_invalid_ = 0;
 };
 
 }  // namespace glider::drivers

@@ -1,5 +1,7 @@
 #include "drivers/sensors/ms5837_math.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -34,6 +36,15 @@ std::uint8_t ms5837_crc4(const Ms5837Prom& prom) {
 
 bool ms5837_prom_crc_ok(const Ms5837Prom& prom) {
   return ms5837_crc4(prom) == ((prom[0] >> 12) & 0x0F);
+}
+
+bool ms5837_prom_plausible(const Ms5837Prom& prom) {
+  constexpr std::uint16_t kExample[6] = {34982, 36352, 20328, 22354, 26646, 26146};
+  for (std::size_t i = 0; i < 6; ++i) {
+    const std::uint32_t c = prom[i + 1];
+    if (c < kExample[i] / 2u || c > std::min<std::uint32_t>(2u * kExample[i], 0xFFFEu)) return false;
+  }
+  return true;
 }
 
 std::int64_t ms5837_conversion_time_us(Ms5837Osr osr) {

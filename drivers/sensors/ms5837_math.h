@@ -19,6 +19,18 @@ using Ms5837Prom = std::array<std::uint16_t, 7>;
 std::uint8_t ms5837_crc4(const Ms5837Prom& prom);
 // True when word 0's top nibble equals the computed CRC-4.
 bool ms5837_prom_crc_ok(const Ms5837Prom& prom);
+// True when C1..C6 could come from a real chip: each within a factor of two of the datasheet's
+// example part (34982, 36352, 20328, 22354, 26646, 26146; real parts scatter by some 20 %). An
+// all-zero PROM (a dead bus reads zeros) has CRC-4 0 and passes the CRC; this refuses it, and
+// all-ones too.
+bool ms5837_prom_plausible(const Ms5837Prom& prom);
+
+// The 30BA's rated range (datasheet "Operating pressure range" 0-30 bar, "Operating temperature"
+// -20..+85 degC), in the chip's units. A compensated value outside it is not a measurement.
+constexpr std::int32_t kMs5837MaxPressureDeciMbar = 300000;  // 30 bar
+constexpr std::int32_t kMs5837MinPressureDeciMbar = 0;
+constexpr std::int32_t kMs5837MinTempCentiDegc = -2000;
+constexpr std::int32_t kMs5837MaxTempCentiDegc = 8500;
 
 // Oversampling ratio; the numeric value is the step added to the 0x40 / 0x50 convert commands
 // divided by two.

@@ -77,6 +77,12 @@ std::int64_t Icm20948Emulator::sample_period_us() const {
   return static_cast<std::int64_t>(std::llround((1.0 + regs_[2][GYRO_SMPLRT_DIV]) * 1e6 / 1100.0));
 }
 
+void Icm20948Emulator::set_stuck_axis(int axis, std::int16_t value) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stuck_axis_ = axis;
+  stuck_value_ = value;
+}
+
 void Icm20948Emulator::put_be16(std::uint8_t reg, double value) {
   bytes::store_be16(&regs_[0][reg], bytes::saturate_i16(value));
 }
@@ -101,6 +107,10 @@ void Icm20948Emulator::generate_sample() {
                          (g_sigma_dps > 0 ? g_sigma_dps * n(rng_) : 0.0);
     put_be16(static_cast<std::uint8_t>(ACCEL_XOUT_H + 2 * i), f_g * accel_lsb_per_g(arange));
     put_be16(static_cast<std::uint8_t>(GYRO_XOUT_H + 2 * i), w_dps * gyro_lsb_per_dps(grange));
+  }
+  if (stuck_axis_ >= 0 && stuck_axis_ < 6) {
+    const auto reg = static_cast<std::uint8_t>((stuck_axis_ < 3 ? ACCEL_XOUT_H : GYRO_XOUT_H) + 2 * (stuck_axis_ % 3));
+    bytes::store_be16(&regs_[0][reg], static_cast<std::uint16_t>(stuck_value_));
   }
   put_be16(TEMP_OUT_H, (truth_.temperature_degc - kTempOffsetDegc) * kTempSensitivityLsbPerDegc);
   regs_[0][INT_STATUS_1] |= 0x01;

@@ -48,6 +48,9 @@ class Icm20948Emulator final : public I2cEmulatedDevice {
   explicit Icm20948Emulator(Icm20948EmulatorConfig config = {});
 
   void set_truth(const ImuTruth& truth);  // thread-safe
+  // Fault injection (thread-safe): raw axis a (accel x y z = 0..2, gyro x y z = 3..5) reads
+  // `value` in every sample from now on; a < 0 clears it.
+  void set_stuck_axis(int axis, std::int16_t value = 0);
 
   I2cStatus on_transfer(const std::uint8_t* send, std::size_t n_send, std::uint8_t* recv,
                         std::size_t n_recv, std::int64_t now_us) override;
@@ -110,6 +113,8 @@ class Icm20948Emulator final : public I2cEmulatedDevice {
   std::vector<Icm20948RegisterWrite> log_;
   std::uint64_t samples_ = 0;
   std::uint64_t fifo_overflows_ = 0;
+  int stuck_axis_ = -1;
+  std::int16_t stuck_value_ = 0;
 };
 
 }  // namespace glider::drivers

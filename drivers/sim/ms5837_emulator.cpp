@@ -54,6 +54,11 @@ void Ms5837Emulator::set_truth(double pressure_pa, double temperature_degc) {
   temperature_degc_ = temperature_degc;
 }
 
+void Ms5837Emulator::set_prom(const Ms5837Prom& prom) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  config_.prom = prom;
+}
+
 Ms5837EmulatorCounters Ms5837Emulator::counters() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return counters_;

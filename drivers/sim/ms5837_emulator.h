@@ -46,6 +46,8 @@ class Ms5837Emulator final : public I2cEmulatedDevice {
 
   // Physical truth; thread-safe (the plant thread sets it while the bus thread reads).
   void set_truth(double pressure_pa, double temperature_degc);
+  // Fault injection: the PROM the chip answers from now on (e.g. all zeros, which passes CRC-4).
+  void set_prom(const Ms5837Prom& prom);
 
   I2cStatus on_transfer(const std::uint8_t* send, std::size_t n_send, std::uint8_t* recv,
                         std::size_t n_recv, std::int64_t now_us) override;

@@ -37,6 +37,7 @@ void PowerNodeConfig::validate() const {
   require(overcurrent_limit > 0.0, "overcurrent_limit must be > 0");
   require(leak_probes >= 0 && leak_probes <= 4, "leak_probes must be 0..4");
   require(status_period_us > 0 && heartbeat_period_us > 0, "periods must be > 0");
+  require(protocol_version <= 15, "protocol_version must be 0..15 (4 bits)");
 }
 
 PowerNodeEmulator::PowerNodeEmulator(CanBus& port, Clock& clock, const PowerNodeConfig& config)
@@ -84,6 +85,7 @@ void PowerNodeEmulator::send_heartbeat() {
   h.faults = fault_bits_;
   h.uptime_ms = static_cast<std::uint32_t>((last_us_ - boot_us_) / 1000);
   h.counter = heartbeat_counter_;
+  h.version = config_.protocol_version;
   heartbeat_counter_ = (heartbeat_counter_ + 1) & 0x0F;
   CanFrame f;
   if (proto::encode_heartbeat(proto::NodeId::kPower, h, f)) port_.send(f);

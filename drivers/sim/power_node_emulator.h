@@ -27,6 +27,7 @@ struct PowerNodeConfig {
   int leak_probes = 2;                // forward end cap, aft end cap (<= 4)
   std::int64_t status_period_us = 100000;
   std::int64_t heartbeat_period_us = 200000;
+  std::uint8_t protocol_version = proto::kProtocolVersion;  // another value: a node of another firmware
   void validate() const;  // throws std::invalid_argument naming the bad field
 };
 

@@ -73,8 +73,9 @@ TEST(Ms5837Driver, CommandSequenceIsResetPromThenD2D1) {
 
 TEST(Ms5837Driver, ReturnsTheTruthOverPressureAndTemperatureRange) {
   Rig rig(quiet());
-  // 0..~290 m of water; 30, 20 (edge), 5, -16 and -25 degC cover both second-order branches.
-  for (double t : {30.0, 20.0, 5.0, -16.0, -25.0}) {
+  // 0..~290 m of water; 30, 20 (edge), 5, -16 and -19.5 degC cover both second-order branches
+  // (-19.5, not -25: below the rated -20 degC a reading is now refused as no measurement).
+  for (double t : {30.0, 20.0, 5.0, -16.0, -19.5}) {
     for (double p : {101325.0, 250000.0, 1.0e6, 2.0e6, 2.99e6}) {
       rig.emulator.set_truth(p, t);
       ASSERT_TRUE(run_until_sample(rig.baro, rig.clock));
