@@ -108,7 +108,15 @@ Wrench hydro_body_wrench(const Eigen::Vector3d& v_rel, const Eigen::Vector3d& om
   };
   Wrench out;
   out.force = rotate(-t.drag, t.side_force, -t.lift);
-  out.moment = rotate(t.roll - t.damping.x(), t.pitch - t.damping.y(), t.yaw - t.damping.z()) + t.damping;
+  if (k.rate_damping_frame == RateDampingFrame::kBody) {
+    out.moment = rotate(t.roll - t.damping.x(), t.pitch - t.damping.y(), t.yaw - t.damping.z()) + t.damping;
+  } else if (t.weight == 1.0) {
+    out.moment = rotate(t.roll, t.pitch, t.yaw);  // within the linear limit: R_BW (T1, T2, T3)
+  } else {
+    // Beyond the limit the damping turns with the tapered angles only (hydrodynamics.h).
+    const Eigen::Vector3d d = flow_to_body(t.alpha_e, t.beta_e) * t.damping;
+    out.moment = rotate(t.roll - t.damping.x(), t.pitch - t.damping.y(), t.yaw - t.damping.z()) + d;
+  }
   return out;
 }
 

@@ -41,10 +41,8 @@ inline double effective_angle(double angle, double linear_limit) {
 }
 
 // The individual terms of eq. 21-22 (each already multiplied by V^2 and its variable), as the paper
-// writes them in the flow frame. In the body-frame wrench the rate-damping parts K_p p, K_q q,
-// K_r r V^2 (`damping`) act about the BODY axes and only the rest is rotated by R_BW: rotating the
-// damping would turn roll damping into anti-damping when the flow comes from behind (x_w = -x_b).
-// For small alpha, beta the two agree.
+// writes them in the flow frame. `damping` = (K_p p, K_q q, K_r r) V^2 is part of T1..T3; its frame
+// in the body-frame wrench is k.rate_damping_frame (see hydro_body_wrench).
 struct HydroTerms {
   double alpha_e = 0.0;     // effective angles used (rad)
   double beta_e = 0.0;
@@ -65,8 +63,22 @@ HydroTerms hydro_terms(const FlowAngles& flow, const Eigen::Vector3d& omega_body
 // Eq. 21-22 as vectors in the flow frame: force (-D, SF, -L), moment (T1, T2, T3).
 Wrench flow_frame_wrench(const HydroTerms& terms);
 
-// Body-frame hydrodynamic force and moment about the CB:
-//   F_b = R_BW (-D, SF, -L),  M_b = R_BW ((T1, T2, T3) - damping) + damping.
+// Body-frame hydrodynamic force and moment about the CB, F_b = R_BW (-D, SF, -L) and, with
+// k.rate_damping_frame:
+//  - kFlow (the literature's form: Graver 2005, Zhang et al.'s Seawing model; the
+//    form their K_p, K_q, K_r were fitted in): the whole eq. 22 vector rotated from the flow frame,
+//      M_b = R_BW(alpha, beta) ((T1, T2, T3) - damping) + R_BW(alpha_e, beta_e) damping.
+//    Within the linear limit alpha_e = alpha, beta_e = beta and this is exactly M_b = R_BW (T1, T2, T3).
+//    Beyond it the damping is rotated only by the tapered angles (|alpha_e| <= 38.4 deg for a
+//    30 deg limit, 0 at 90 deg and beyond), so that flow from behind (R_BW x_w = -x_b) does not turn
+//    the roll damping into anti-damping: there the damping acts about the body axes. For the
+//    damping to dissipate (omega . M <= 0) at a rotation alpha_e about y it needs
+//    tan^2(alpha_e) < 4 K_p K_r / (K_p - K_r)^2, true up to 52 deg for the UPPGlider, 90 for ROGUE.
+//  - kBody: K_p p, K_q q, K_r r about the body axes, the rest rotated,
+//      M_b = R_BW ((T1, T2, T3) - damping) + damping,
+//    for coefficients measured as body-axis rate derivatives (rotating-arm or forced-oscillation
+//    tests, Fossen's K_p, M_q, N_r): damping about the body axes whatever the flow direction.
+// The two differ by O(alpha, beta) damping (R_BW - I) damping: a few percent of the turn rate.
 // v_rel_body is the CB velocity relative to the water in body axes.
 Wrench hydro_body_wrench(const Eigen::Vector3d& v_rel_body, const Eigen::Vector3d& omega_body,
                          double delta_r, const HydroCoefficients& k, double scale = 1.0);

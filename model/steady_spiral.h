@@ -8,8 +8,9 @@
 // vehicle turns about the vertical at the rate psi_dot = Omega while phi and theta stay constant.
 // The unknowns x = (u, v, w, phi, theta, Omega) solve the six equations v_dot(x) = 0,
 // omega_dot(x) = 0 of the full model (Plant::accelerations: added mass, Munk moment, internal
-// masses, eq. 21-22 + rudder; the Munk moment cancelled by the hydrodynamic wrench when
-// hydro.static_moments_include_munk, as in the plant). Newton's method with a finite-difference Jacobian and a
+// masses, eq. 21-22 + rudder with the rate damping in the vehicle file's hydro.rate_damping_frame;
+// the Munk moment cancelled by the hydrodynamic wrench when hydro.static_moments_include_munk, as
+// in the plant). Newton's method with a finite-difference Jacobian and a
 // backtracking line search, seeded from the wings-level steady glide at the same r_p1 and m_b
 // (solve_glide_from_controls) and continued in the rudder angle from 0 to delta_r.
 //

@@ -302,6 +302,10 @@ VehicleParams parse_vehicle_yaml(const std::string& text) {
     require(k.angle_linear_limit <= kPi / 2.0 + 1e-12, hy.key_path("angle_linear_limit"),
             "out of range: must be <= 90 deg");
     k.static_moments_include_munk = hy.boolean("static_moments_include_munk");
+    const std::string frame = hy.text("rate_damping_frame");
+    if (frame == "flow") k.rate_damping_frame = RateDampingFrame::kFlow;
+    else if (frame == "body") k.rate_damping_frame = RateDampingFrame::kBody;
+    else throw VehicleFileError(hy.key_path("rate_damping_frame"), "out of range: must be flow or body");
     hy.finish();
 
     top.finish();

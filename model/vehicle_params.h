@@ -22,6 +22,13 @@ namespace glider::model {
 //   T3 = (K_MY beta + K_r r) V^2 + K_N_delta delta_r V^2   yaw moment
 // (see model/hydrodynamics.h for the frames and the large-angle taper).
 // The coefficients are those at the file's nominal_density; forces scale with rho / rho_nominal.
+// The frame of the rate-damping terms K_p p, K_q q, K_r r V^2 of eq. 22 (model/hydrodynamics.h).
+enum class RateDampingFrame {
+  kFlow,  // the literature's form: the whole moment vector of eq. 22 is in the flow frame and is
+          // rotated by R_BW (Graver 2005; Zhang et al., Seawing); for coefficients fitted in that form
+  kBody,  // K_p p, K_q q, K_r r about the body axes, only the rest of eq. 22 rotated by R_BW
+};
+
 struct HydroCoefficients {
   double K_D0 = 0.0;        // kg/m
   double K_D = 0.0;         // kg/m/rad^2
@@ -54,6 +61,8 @@ struct HydroCoefficients {
   // so that the rigid-body (Kirchhoff) Munk term of eq. 11 is not counted twice; see
   // hydrodynamics.h (plant_hydro_wrench).
   bool static_moments_include_munk = false;
+  // Frame of the rate damping (vehicle file: hydro.rate_damping_frame, flow | body).
+  RateDampingFrame rate_damping_frame = RateDampingFrame::kFlow;
 };
 
 // Which point the added inertia K_pdot, M_qdot, N_rdot is taken about in the file.

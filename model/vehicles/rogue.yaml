@@ -83,3 +83,6 @@ hydro:
   # PUBLISHED model: Leonard & Graver fit K_M etc. to tank tests with the Munk moment
   # (m_f3 - m_f1) v1 v3 kept as a separate term of the dynamics (their steady-glide r_p1 contains it).
   static_moments_include_munk: false
+  # PUBLISHED model: Leonard & Graver (2001) and Graver (2005) write eq. 22 as one moment vector in
+  # the flow frame and rotate all of it, rate damping included, by R_BW (model/hydrodynamics.h).
+  rate_damping_frame: flow

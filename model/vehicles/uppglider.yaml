@@ -131,3 +131,10 @@ hydro:
   # hydrodynamic moment (model/hydrodynamics.h). Without it the Munk yaw moment
   # (M_11 - M_22) u v = -59.7 u v beats K_MY = 20.8 and the straight glide is directionally unstable.
   static_moments_include_munk: true
+  # CHOICE: the literature's form (the whole eq. 22 vector rotated by R_BW, model/hydrodynamics.h).
+  # The paper writes eq. 22 as one flow-frame vector M_hydro and runs "the Graver model in Simulink"
+  # (Section 5), which rotates all of it; Table 4's K_p, K_q, K_r are in that equation and were not
+  # measured as body-axis rate derivatives (steady CFD runs cannot give them). Beyond the 30 deg
+  # linear limit the damping turns only with the tapered angles, so flow from behind is damped.
+  # With `body` Section 5's run differs by 7 m in x and 11-14 deg of heading (docs/simulation.md).
+  rate_damping_frame: flow

@@ -187,3 +187,31 @@ TEST(SteadySpiral, RefusesControlsWithoutASteadyGlide) {
 
 }  // namespace
 }  // namespace glider::model
+
+namespace glider::model {
+namespace {
+
+// The solver follows hydro.rate_damping_frame: in each frame its spiral is a fixed point of the
+// plant in that frame, and the two spirals differ (by (R_BW - I) times the damping, a few percent).
+TEST(SteadySpiral, FollowsTheRateDampingFrame) {
+  double rate[2] = {0.0, 0.0};
+  int i = 0;
+  for (RateDampingFrame f : {RateDampingFrame::kFlow, RateDampingFrame::kBody}) {
+    VehicleParams p = load_vehicle_file(std::string(GLIDER_SOURCE_DIR) + "/model/vehicles/uppglider.yaml");
+    p.hydro.rate_damping_frame = f;
+    Environment env;
+    env.set_density(p.nominal_density);
+    IntegratorSettings st;
+    st.method = IntegratorMethod::kDormandPrince45;
+    Plant plant(p, env, st);
+    const SteadySpiral sp = solve_steady_spiral(plant, {0.02, 0.3, 20.0 * 3.14159265358979323846 / 180.0});
+    plant.set_state(steady_spiral_state(p, sp, Eigen::Vector3d(0, 0, 50.0), 0.0));
+    const StateVector d = plant.derivative();
+    EXPECT_LT(d.segment<6>(7).norm(), 1e-9);
+    rate[i++] = sp.turn_rate;
+  }
+  EXPECT_GT(std::abs(rate[0] - rate[1]), 0.01 * std::abs(rate[1]));
+}
+
+}  // namespace
+}  // namespace glider::model
