@@ -149,6 +149,8 @@ int cmd_run(const RunArgs& a) {
             << sum.final_position.z() << " m\n"
             << "  distance       " << sum.distance_travelled << " m along the path\n"
             << "  depth          " << sum.min_depth << " .. " << sum.max_depth << " m\n"
+            << "  density        " << plant->environment().density(0.0) << " kg/m^3 at the surface, "
+            << (sc.density_given ? "from the scenario" : "the vehicle's nominal (the scenario gives none)") << "\n"
             << "  max |roll|     " << sum.max_abs_roll * kDeg << " deg, max |pitch| " << sum.max_abs_pitch * kDeg
             << " deg\n"
             << "  wrote          " << a.out << (a.lcm_log.empty() ? "" : " and " + a.lcm_log) << "\n";

@@ -10,7 +10,9 @@ model::Plant make_plant(const model::VehicleParams& p, const Scenario& sc) {
   st.method = sc.integrator;
   st.dt_max = sc.step;
   st.adaptive = sc.adaptive;
-  model::Plant plant(p, sc.environment, st);
+  model::Environment env = sc.environment;
+  if (!sc.density_given) env.set_density(p.nominal_density);  // no density in the scenario: the vehicle's
+  model::Plant plant(p, env, st);
   model::State s = sc.initial;
   const model::ActuatorCommands c0 = sc.commands(0.0);
   s.r_p = Eigen::Vector3d(sc.initial_r_p1.value_or(c0.r_p1), p.moving_mass.r_p2, p.moving_mass.r_p3);

@@ -27,7 +27,8 @@ struct RunSummary {
 // Called at t = 0, every output_interval and at the end, with the time and the plant.
 using SampleSink = std::function<void(double t, const model::Plant& plant)>;
 
-// The plant for a scenario: its integrator, step and environment; the initial state with actuator
+// The plant for a scenario: its integrator, step and environment (with the vehicle's nominal
+// density when the scenario gives none: Scenario::density_given); the initial state with actuator
 // positions from the scenario (or its commands at t = 0). Throws std::invalid_argument when the
 // plant refuses the configuration (e.g. an RK4 step above the stability limit).
 model::Plant make_plant(const model::VehicleParams& p, const Scenario& sc);

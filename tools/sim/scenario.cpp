@@ -137,9 +137,10 @@ std::vector<std::vector<double>> parse_rows(const YAML::Node& list, const std::s
   return rows;
 }
 
-void parse_environment(Section e, model::Environment& env) {
+void parse_environment(Section e, model::Environment& env, bool& density_given) {
   require(!(e.has("density") && e.has("density_profile")), e.key_path("density"),
           "give density or density_profile, not both");
+  density_given = e.has("density") || e.has("density_profile");
   if (e.has("density")) {
     const double rho = e.number("density");
     require(rho > 0.0, e.key_path("density"), "must be > 0 kg/m^3");
@@ -245,7 +246,7 @@ Scenario parse_scenario_yaml(const std::string& text) {
             "must be a whole multiple of step");
   }
   if (top.has("initial_state")) parse_initial(top.sub("initial_state"), sc);
-  if (top.has("environment")) parse_environment(top.sub("environment"), sc.environment);
+  if (top.has("environment")) parse_environment(top.sub("environment"), sc.environment, sc.density_given);
   if (top.has("commands")) parse_commands(top.sub("commands"), sc);
   top.finish();
   return sc;

@@ -40,7 +40,10 @@ struct Scenario {
   std::optional<double> initial_r_p1;
   std::optional<double> initial_m_b;
   std::optional<double> initial_delta_r;
+  // Water density: `environment.density` or `density_profile` when the file gives one
+  // (density_given); otherwise make_plant flies the vehicle's nominal density.
   model::Environment environment;
+  bool density_given = false;
   CommandSchedule r_p1 = CommandSchedule::constant(0.0);     // m
   CommandSchedule m_b = CommandSchedule::constant(0.0);      // kg
   CommandSchedule delta_r = CommandSchedule::constant(0.0);  // rad
