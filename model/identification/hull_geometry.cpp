@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 namespace glider::model::identification {
@@ -16,7 +17,34 @@ double cap_radius(const EllipseCap& cap, double d) {
   return cap.radius * std::sqrt(std::max(0.0, 1.0 - s * s));
 }
 
-double positive(const YAML::Node& node, const std::string& key, const std::string& where) {
+// Myring's profile (hull_geometry.h) at x from the truncated nose tip.
+double myring_radius(const MyringProfile& m, double x) {
+  const double r0 = 0.5 * m.d;
+  const double x_nose = m.a - m.a_offset;
+  if (x < x_nose) {
+    const double s = (x + m.a_offset - m.a) / m.a;
+    return r0 * std::pow(std::max(0.0, 1.0 - s * s), 1.0 / m.n);
+  }
+  const double l_f = m.a + m.b - m.a_offset;
+  if (x < l_f) return r0;
+  const double t = x - l_f, tn = std::tan(m.theta), c = m.c;
+  return std::max(0.0, r0 - (3.0 * m.d / (2.0 * c * c) - tn / c) * t * t + (m.d / (c * c * c) - tn / (c * c)) * t * t * t);
+}
+
+// A YAML map whose keys must all be known: unknown keys are refused by name.
+void only_keys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> allowed) {
+  if (!node.IsMap()) throw std::invalid_argument(where + ": must be a map");
+  const std::set<std::string> ok(allowed.begin(), allowed.end());
+  std::set<std::string> seen;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string k = it->first.as<std::string>();
+    const std::string path = where.empty() ? k : where + "." + k;
+    if (!ok.count(k)) throw std::invalid_argument(path + ": unknown key");
+    if (!seen.insert(k).second) throw std::invalid_argument(path + ": given twice");
+  }
+}
+
+double number(const YAML::Node& node, const std::string& key, const std::string& where) {
   const YAML::Node v = node[key];
   if (!v) throw std::invalid_argument(where + ": missing key '" + key + "'");
   double x = 0.0;
@@ -25,20 +53,20 @@ double positive(const YAML::Node& node, const std::string& key, const std::strin
   } catch (const YAML::Exception&) {
     throw std::invalid_argument(where + "." + key + ": not a number");
   }
-  if (!(x > 0.0) || !std::isfinite(x)) {
-    throw std::invalid_argument(where + "." + key + " must be > 0 (got " + v.as<std::string>() + ")");
-  }
+  if (!std::isfinite(x)) throw std::invalid_argument(where + "." + key + ": not a finite number");
   return x;
 }
 
-double number(const YAML::Node& node, const std::string& key, const std::string& where) {
-  const YAML::Node v = node[key];
-  if (!v) throw std::invalid_argument(where + ": missing key '" + key + "'");
-  try {
-    return v.as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(where + "." + key + ": not a number");
-  }
+double positive(const YAML::Node& node, const std::string& key, const std::string& where) {
+  const double x = number(node, key, where);
+  if (!(x > 0.0)) throw std::invalid_argument(where + "." + key + " must be > 0 (got " + node[key].as<std::string>() + ")");
+  return x;
+}
+
+double non_negative(const YAML::Node& node, const std::string& key, const std::string& where) {
+  const double x = number(node, key, where);
+  if (x < 0.0) throw std::invalid_argument(where + "." + key + " must be >= 0 (got " + node[key].as<std::string>() + ")");
+  return x;
 }
 
 FinOrientation parse_orientation(const std::string& s, const std::string& where) {
@@ -49,36 +77,171 @@ FinOrientation parse_orientation(const std::string& s, const std::string& where)
                               "' is not one of horizontal, vertical, cruciform");
 }
 
+void parse_profile(const YAML::Node& hull, HullGeometry& h) {
+  const std::string shape = hull["shape"] ? hull["shape"].as<std::string>() : "capped_cylinder";
+  if (shape == "capped_cylinder") {
+    h.shape = HullShape::kCappedCylinder;
+    only_keys(hull, "hull", {"shape", "nose", "sections", "tail"});
+    const YAML::Node nose = hull["nose"];
+    const YAML::Node tail = hull["tail"];
+    if (!nose) throw std::invalid_argument("hull: missing key 'nose'");
+    if (!tail) throw std::invalid_argument("hull: missing key 'tail'");
+    only_keys(nose, "hull.nose", {"length", "radius"});
+    only_keys(tail, "hull.tail", {"length", "radius"});
+    h.nose = {positive(nose, "length", "hull.nose"), positive(nose, "radius", "hull.nose")};
+    h.tail = {positive(tail, "length", "hull.tail"), positive(tail, "radius", "hull.tail")};
+    const YAML::Node secs = hull["sections"];
+    if (!secs || !secs.IsSequence()) throw std::invalid_argument("hull: missing list 'sections'");
+    for (std::size_t i = 0; i < secs.size(); ++i) {
+      const std::string where = "hull.sections[" + std::to_string(i) + "]";
+      only_keys(secs[i], where, {"length", "diameter"});
+      h.sections.push_back({positive(secs[i], "length", where), positive(secs[i], "diameter", where)});
+    }
+  } else if (shape == "myring") {
+    h.shape = HullShape::kMyring;
+    only_keys(hull, "hull",
+              {"shape", "nose_length", "nose_offset", "mid_length", "tail_length", "tail_offset", "n", "tail_angle",
+               "diameter"});
+    MyringProfile& m = h.myring;
+    m.a = positive(hull, "nose_length", "hull");
+    m.a_offset = hull["nose_offset"] ? non_negative(hull, "nose_offset", "hull") : 0.0;
+    m.b = non_negative(hull, "mid_length", "hull");
+    m.c = positive(hull, "tail_length", "hull");
+    m.c_offset = hull["tail_offset"] ? non_negative(hull, "tail_offset", "hull") : 0.0;
+    m.n = positive(hull, "n", "hull");
+    m.theta = non_negative(hull, "tail_angle", "hull");
+    m.d = positive(hull, "diameter", "hull");
+  } else if (shape == "spheroid") {
+    h.shape = HullShape::kSpheroid;
+    only_keys(hull, "hull", {"shape", "length", "diameter"});
+    h.spheroid_length = positive(hull, "length", "hull");
+    h.spheroid_diameter = positive(hull, "diameter", "hull");
+  } else if (shape == "table") {
+    h.shape = HullShape::kTable;
+    only_keys(hull, "hull", {"shape", "profile"});
+    const YAML::Node rows = hull["profile"];
+    if (!rows || !rows.IsSequence()) throw std::invalid_argument("hull: missing list 'profile' of [x, r] rows");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string where = "hull.profile[" + std::to_string(i) + "]";
+      if (!rows[i].IsSequence() || rows[i].size() != 2) throw std::invalid_argument(where + ": must be [x, r]");
+      ProfilePoint p;
+      try {
+        p.x = rows[i][0].as<double>();
+        p.r = rows[i][1].as<double>();
+      } catch (const YAML::Exception&) {
+        throw std::invalid_argument(where + ": not numbers");
+      }
+      h.table.push_back(p);
+    }
+  } else {
+    throw std::invalid_argument("hull.shape: '" + shape + "' is not one of capped_cylinder, myring, spheroid, table");
+  }
+}
+
+std::optional<double> optional_number(const YAML::Node& node, const char* key, const std::string& where) {
+  if (!node[key]) return std::nullopt;
+  return number(node, key, where);
+}
+
+ReferenceTable parse_reference(const YAML::Node& node) {
+  only_keys(node, "reference",
+            {"name", "about", "fin_convention", "X_udot", "Y_vdot", "Z_wdot", "K_pdot", "M_qdot", "N_rdot"});
+  ReferenceTable t;
+  if (!node["name"]) throw std::invalid_argument("reference: missing key 'name'");
+  t.name = node["name"].as<std::string>();
+  const std::string about = node["about"] ? node["about"].as<std::string>() : "";
+  if (about == "nose") t.about_nose = true;
+  else if (about != "centre_of_buoyancy")
+    throw std::invalid_argument("reference.about: must be nose or centre_of_buoyancy");
+  const std::string conv = node["fin_convention"] ? node["fin_convention"].as<std::string>() : "physical";
+  if (conv == "paper") t.paper_fin_convention = true;
+  else if (conv != "physical") throw std::invalid_argument("reference.fin_convention: must be physical or paper");
+  t.X_udot = optional_number(node, "X_udot", "reference");
+  t.Y_vdot = optional_number(node, "Y_vdot", "reference");
+  t.Z_wdot = optional_number(node, "Z_wdot", "reference");
+  t.K_pdot = optional_number(node, "K_pdot", "reference");
+  t.M_qdot = optional_number(node, "M_qdot", "reference");
+  t.N_rdot = optional_number(node, "N_rdot", "reference");
+  return t;
+}
+
 }  // namespace
 
 double HullGeometry::length() const {
+  switch (shape) {
+    case HullShape::kMyring: return myring.a + myring.b + myring.c - myring.a_offset - myring.c_offset;
+    case HullShape::kSpheroid: return spheroid_length;
+    case HullShape::kTable: return table.empty() ? 0.0 : table.back().x;
+    case HullShape::kCappedCylinder: break;
+  }
   double l = nose.length + tail.length;
   for (const auto& s : sections) l += s.length;
   return l;
 }
 
-double HullGeometry::main_diameter() const { return sections.empty() ? 0.0 : sections.front().diameter; }
+double HullGeometry::main_diameter() const {
+  switch (shape) {
+    case HullShape::kMyring: return myring.d;
+    case HullShape::kSpheroid: return spheroid_diameter;
+    case HullShape::kTable: {
+      double r = 0.0;
+      for (const auto& p : table) r = std::max(r, p.r);
+      return 2.0 * r;
+    }
+    case HullShape::kCappedCylinder: break;
+  }
+  return sections.empty() ? 0.0 : sections.front().diameter;
+}
 
 double HullGeometry::radius(double x) const {
-  if (x < 0.0) return 0.0;
+  if (x < 0.0 || x > length()) return 0.0;
+  switch (shape) {
+    case HullShape::kMyring: return myring_radius(myring, x);
+    case HullShape::kSpheroid: {
+      const double a = 0.5 * spheroid_length, s = (x - a) / a;
+      return 0.5 * spheroid_diameter * std::sqrt(std::max(0.0, 1.0 - s * s));
+    }
+    case HullShape::kTable: {
+      const auto it = std::upper_bound(table.begin(), table.end(), x,
+                                       [](double v, const ProfilePoint& p) { return v < p.x; });
+      if (it == table.begin()) return table.front().r;
+      if (it == table.end()) return table.back().r;
+      const ProfilePoint& p0 = *(it - 1);
+      const ProfilePoint& p1 = *it;
+      return p0.r + (p1.r - p0.r) * (x - p0.x) / (p1.x - p0.x);
+    }
+    case HullShape::kCappedCylinder: break;
+  }
   if (x < nose.length) return cap_radius(nose, nose.length - x);
   double x0 = nose.length;
   for (const auto& s : sections) {
     if (x < x0 + s.length) return 0.5 * s.diameter;
     x0 += s.length;
   }
-  if (x <= x0 + tail.length) return cap_radius(tail, x - x0);
-  return 0.0;
+  return cap_radius(tail, x - x0);
 }
 
 std::vector<double> HullGeometry::breakpoints() const {
-  std::vector<double> b{0.0, nose.length};
-  double x0 = nose.length;
-  for (const auto& s : sections) {
-    x0 += s.length;
-    b.push_back(x0);
+  std::vector<double> b{0.0, length()};
+  switch (shape) {
+    case HullShape::kMyring:
+      b.push_back(myring.a - myring.a_offset);
+      b.push_back(myring.a + myring.b - myring.a_offset);
+      break;
+    case HullShape::kSpheroid: break;
+    case HullShape::kTable:
+      for (const auto& p : table) b.push_back(p.x);
+      break;
+    case HullShape::kCappedCylinder: {
+      b.push_back(nose.length);
+      double x0 = nose.length;
+      for (const auto& s : sections) {
+        x0 += s.length;
+        b.push_back(x0);
+      }
+      break;
+    }
   }
-  b.push_back(length());
   for (const auto& f : fins) {
     b.push_back(f.x_leading_edge);
     b.push_back(f.x_leading_edge + f.chord);
@@ -89,19 +252,63 @@ std::vector<double> HullGeometry::breakpoints() const {
   return b;
 }
 
-void validate(const HullGeometry& hull) {
-  if (!(hull.nose.length > 0.0 && hull.nose.radius > 0.0)) {
-    throw std::invalid_argument("hull.nose: length and radius must be > 0");
-  }
-  if (!(hull.tail.length > 0.0 && hull.tail.radius > 0.0)) {
-    throw std::invalid_argument("hull.tail: length and radius must be > 0");
-  }
-  if (hull.sections.empty()) throw std::invalid_argument("hull.sections: need at least one cylinder section");
-  for (std::size_t i = 0; i < hull.sections.size(); ++i) {
-    if (!(hull.sections[i].length > 0.0 && hull.sections[i].diameter > 0.0)) {
-      throw std::invalid_argument("hull.sections[" + std::to_string(i) + "]: length and diameter must be > 0");
+namespace {
+
+void validate_profile(const HullGeometry& hull) {
+  switch (hull.shape) {
+    case HullShape::kCappedCylinder:
+      if (!(hull.nose.length > 0.0 && hull.nose.radius > 0.0))
+        throw std::invalid_argument("hull.nose: length and radius must be > 0");
+      if (!(hull.tail.length > 0.0 && hull.tail.radius > 0.0))
+        throw std::invalid_argument("hull.tail: length and radius must be > 0");
+      if (hull.sections.empty()) throw std::invalid_argument("hull.sections: need at least one cylinder section");
+      for (std::size_t i = 0; i < hull.sections.size(); ++i) {
+        if (!(hull.sections[i].length > 0.0 && hull.sections[i].diameter > 0.0))
+          throw std::invalid_argument("hull.sections[" + std::to_string(i) + "]: length and diameter must be > 0");
+      }
+      return;
+    case HullShape::kMyring: {
+      const MyringProfile& m = hull.myring;
+      if (!(m.a > 0.0 && m.c > 0.0 && m.d > 0.0 && m.n > 0.0 && m.b >= 0.0))
+        throw std::invalid_argument("hull: Myring nose_length, tail_length, diameter and n must be > 0, mid_length >= 0");
+      if (!(m.a_offset >= 0.0 && m.a_offset < m.a)) throw std::invalid_argument("hull.nose_offset: must be in [0, nose_length)");
+      if (!(m.c_offset >= 0.0 && m.c_offset < m.c)) throw std::invalid_argument("hull.tail_offset: must be in [0, tail_length)");
+      if (!(m.theta >= 0.0 && m.theta < 1.5707963267948966))
+        throw std::invalid_argument("hull.tail_angle: must be in [0, pi/2) rad");
+      // The cubic tail must not cross the axis before its end.
+      for (int i = 1; i <= 200; ++i) {
+        const double x = m.a + m.b - m.a_offset + (m.c - m.c_offset) * i / 200.0;
+        if (!(myring_radius(m, x) > 0.0) && i < 200)
+          throw std::invalid_argument("hull: the Myring tail reaches the axis before its end (tail_angle too large)");
+      }
+      return;
+    }
+    case HullShape::kSpheroid:
+      if (!(hull.spheroid_length > 0.0 && hull.spheroid_diameter > 0.0))
+        throw std::invalid_argument("hull: spheroid length and diameter must be > 0");
+      if (hull.spheroid_diameter > hull.spheroid_length)
+        throw std::invalid_argument("hull.diameter: a prolate spheroid needs diameter <= length");
+      return;
+    case HullShape::kTable: {
+      const auto& t = hull.table;
+      if (t.size() < 2) throw std::invalid_argument("hull.profile: needs at least 2 rows");
+      if (t.front().x != 0.0) throw std::invalid_argument("hull.profile[0]: x must be 0 (the nose tip)");
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const std::string where = "hull.profile[" + std::to_string(i) + "]";
+        if (!(t[i].r >= 0.0) || !std::isfinite(t[i].r) || !std::isfinite(t[i].x))
+          throw std::invalid_argument(where + ": r must be >= 0");
+        if (i > 0 && !(t[i].x > t[i - 1].x)) throw std::invalid_argument(where + ": x must increase strictly");
+      }
+      if (!(hull.main_diameter() > 0.0)) throw std::invalid_argument("hull.profile: every radius is 0");
+      return;
     }
   }
+}
+
+}  // namespace
+
+void validate(const HullGeometry& hull) {
+  validate_profile(hull);
   if (!(hull.rho > 0.0)) throw std::invalid_argument("rho must be > 0");
   const double l = hull.length();
   for (const auto& f : hull.fins) {
@@ -138,20 +345,11 @@ void validate(const HullGeometry& hull) {
 HullGeometry parse_hull_geometry(const YAML::Node& root) {
   HullGeometry h;
   if (!root.IsMap()) throw std::invalid_argument("hull file: the top level must be a map");
+  only_keys(root, "", {"rho", "alpha_f", "x_cb", "hull", "fins", "reference"});
   const YAML::Node hull = root["hull"];
   if (!hull) throw std::invalid_argument("hull file: missing key 'hull'");
-  const YAML::Node nose = hull["nose"];
-  const YAML::Node tail = hull["tail"];
-  if (!nose) throw std::invalid_argument("hull: missing key 'nose'");
-  if (!tail) throw std::invalid_argument("hull: missing key 'tail'");
-  h.nose = {positive(nose, "length", "hull.nose"), positive(nose, "radius", "hull.nose")};
-  h.tail = {positive(tail, "length", "hull.tail"), positive(tail, "radius", "hull.tail")};
-  const YAML::Node secs = hull["sections"];
-  if (!secs || !secs.IsSequence()) throw std::invalid_argument("hull: missing list 'sections'");
-  for (std::size_t i = 0; i < secs.size(); ++i) {
-    const std::string where = "hull.sections[" + std::to_string(i) + "]";
-    h.sections.push_back({positive(secs[i], "length", where), positive(secs[i], "diameter", where)});
-  }
+  if (!hull.IsMap()) throw std::invalid_argument("hull: must be a map");
+  parse_profile(hull, h);
   if (root["rho"]) h.rho = positive(root, "rho", "hull file");
   if (root["alpha_f"]) h.alpha_f = positive(root, "alpha_f", "hull file");
   if (root["x_cb"]) {
@@ -163,8 +361,9 @@ HullGeometry parse_hull_geometry(const YAML::Node& root) {
     for (std::size_t i = 0; i < fins.size(); ++i) {
       const YAML::Node f = fins[i];
       FinSet s;
-      s.name = f["name"] ? f["name"].as<std::string>() : "fin" + std::to_string(i);
+      s.name = f.IsMap() && f["name"] ? f["name"].as<std::string>() : "fin" + std::to_string(i);
       const std::string where = "fins." + s.name;
+      only_keys(f, where, {"name", "orientation", "a_fin", "x_leading_edge", "chord"});
       if (!f["orientation"]) throw std::invalid_argument(where + ": missing key 'orientation'");
       s.orientation = parse_orientation(f["orientation"].as<std::string>(), where);
       s.a_fin = positive(f, "a_fin", where);
@@ -173,6 +372,7 @@ HullGeometry parse_hull_geometry(const YAML::Node& root) {
       h.fins.push_back(s);
     }
   }
+  if (const YAML::Node ref = root["reference"]) h.reference = parse_reference(ref);
   validate(h);
   return h;
 }
@@ -189,6 +389,8 @@ HullGeometry load_hull_geometry(const std::string& path) {
   try {
     return parse_hull_geometry(root);
   } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("hull file '" + path + "': " + e.what());
+  } catch (const YAML::Exception& e) {
     throw std::invalid_argument("hull file '" + path + "': " + e.what());
   }
 }

@@ -1,11 +1,13 @@
 // glider-ident added-mass: the diagonal added mass of a hull file by strip theory (paper eq. 15,
-// 17-20) beside Lamb's equivalent spheroid and the paper's Table 3; optionally a vehicle-file
+// 17-20) beside Lamb's equivalent spheroid and the hull file's reference table (the paper's Table 3 for
+// the UPPGlider, Prestero's for the REMUS 100); optionally a vehicle-file
 // fragment. Method and file format: docs/identification.md, section 1.
 #include <fmt/core.h>
 
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -29,17 +31,15 @@ struct AddedMassOptions {
   std::string out;
 };
 
-// Paper Table 3 (about the nose, eq. 19 as printed).
-const AddedMass kTable3 = [] {
-  AddedMass t;
-  t.X_udot = -0.7738890384;
-  t.Y_vdot = -60.49746284;
-  t.Z_wdot = -22.49920646;
-  t.K_pdot = -0.8306898369;
-  t.M_qdot = -15.85575167;
-  t.N_rdot = -7.843744090;
-  return t;
-}();
+const char* shape_name(gi::HullShape s) {
+  switch (s) {
+    case gi::HullShape::kCappedCylinder: return "capped cylinder";
+    case gi::HullShape::kMyring: return "Myring profile";
+    case gi::HullShape::kSpheroid: return "prolate spheroid";
+    case gi::HullShape::kTable: return "tabulated profile";
+  }
+  return "?";
+}
 
 const char* orientation_name(gi::FinOrientation o) {
   switch (o) {
@@ -112,41 +112,66 @@ void run(const AddedMassOptions& o) {
   const double x_cb = gi::centre_of_buoyancy(hull);
   const AddedMass am = gi::strip_theory_added_mass(hull, ref, conv);
   const AddedMass lamb = gi::lamb_spheroid_added_mass(hull, ref);
-  const AddedMass paper_like = gi::strip_theory_added_mass(hull, AddedMassReference::kNose, gi::FinConvention::kPaperEq19);
+  const gi::ReferenceTable* table = hull.reference ? &*hull.reference : nullptr;
+  // Strip theory the way the reference table was computed (its point and fin convention).
+  const AddedMass like =
+      table ? gi::strip_theory_added_mass(
+                  hull, table->about_nose ? AddedMassReference::kNose : AddedMassReference::kCentreOfBuoyancy,
+                  table->paper_fin_convention ? gi::FinConvention::kPaperEq19 : gi::FinConvention::kPhysical)
+            : am;
 
   fmt::print("glider-ident added-mass: {}\n", o.hull);
-  fmt::print("hull: l = {:.5f} m, D_b1 = {:.5f} m, volume = {:.6f} m^3 ({:.3f} kg of water), x_cb = {:.4f} m "
+  fmt::print("hull: {}, l = {:.5f} m, D_b1 = {:.5f} m, volume = {:.6f} m^3 ({:.3f} kg of water), x_cb = {:.4f} m "
              "from the nose ({})\n",
-             hull.length(), hull.main_diameter(), vol, vol * hull.rho, x_cb,
+             shape_name(hull.shape), hull.length(), hull.main_diameter(), vol, vol * hull.rho, x_cb,
              hull.has_x_cb ? "given" : "volume centroid");
   for (const auto& f : hull.fins) {
     fmt::print("fins: {} ({}), a_fin = {:.4f} m, x = {:.4f} .. {:.4f} m\n", f.name, orientation_name(f.orientation),
                f.a_fin, f.x_leading_edge, f.x_leading_edge + f.chord);
   }
-  fmt::print("moments about the {}; fin convention {}\n\n",
+  fmt::print("moments about the {}; fin convention {}\n",
              ref == AddedMassReference::kNose ? "nose tip" : fmt::format("centre of buoyancy (x = {:.4f} m)", x_cb),
              o.convention);
-  fmt::print("{:<7} {:<11} {:>13} {:>13} | {:>14} {:>14} {:>8}\n", "term", "unit", "strip theory", "Lamb spheroid",
-             "strip nose/eq19", "paper Table 3", "diff");
+  if (table) {
+    fmt::print("reference table: {} (about the {}, fin convention {})\n", table->name,
+               table->about_nose ? "nose tip" : "centre of buoyancy", table->paper_fin_convention ? "paper" : "physical");
+  }
+  fmt::print("\n");
+  if (table) {
+    fmt::print("{:<7} {:<11} {:>13} {:>13} | {:>15} {:>14} {:>8}\n", "term", "unit", "strip theory", "Lamb spheroid",
+               "strip as table", "reference", "diff");
+  } else {
+    fmt::print("{:<7} {:<11} {:>13} {:>13}\n", "term", "unit", "strip theory", "Lamb spheroid");
+  }
   struct Row {
     const char* name;
     const char* unit;
     double AddedMass::*field;
+    std::optional<double> gi::ReferenceTable::*ref;
   };
-  const Row rows[] = {{"X_udot", "kg", &AddedMass::X_udot},        {"Y_vdot", "kg", &AddedMass::Y_vdot},
-                      {"Z_wdot", "kg", &AddedMass::Z_wdot},        {"K_pdot", "kg m^2/rad", &AddedMass::K_pdot},
-                      {"M_qdot", "kg m^2/rad", &AddedMass::M_qdot}, {"N_rdot", "kg m^2/rad", &AddedMass::N_rdot}};
+  const Row rows[] = {{"X_udot", "kg", &AddedMass::X_udot, &gi::ReferenceTable::X_udot},
+                      {"Y_vdot", "kg", &AddedMass::Y_vdot, &gi::ReferenceTable::Y_vdot},
+                      {"Z_wdot", "kg", &AddedMass::Z_wdot, &gi::ReferenceTable::Z_wdot},
+                      {"K_pdot", "kg m^2/rad", &AddedMass::K_pdot, &gi::ReferenceTable::K_pdot},
+                      {"M_qdot", "kg m^2/rad", &AddedMass::M_qdot, &gi::ReferenceTable::M_qdot},
+                      {"N_rdot", "kg m^2/rad", &AddedMass::N_rdot, &gi::ReferenceTable::N_rdot}};
   for (const auto& r : rows) {
-    const double p = kTable3.*r.field;
-    const double s = paper_like.*r.field;
-    fmt::print("{:<7} {:<11} {:>13.7g} {:>13.7g} | {:>14.7g} {:>14.10g} {:>+7.2f}%\n", r.name, r.unit, am.*r.field,
-               lamb.*r.field, s, p, 100.0 * (s / p - 1.0));
+    fmt::print("{:<7} {:<11} {:>13.7g} {:>13.7g}", r.name, r.unit, am.*r.field, lamb.*r.field);
+    if (table) {
+      const std::optional<double>& p = (*table).*r.ref;
+      const double sv = like.*r.field;
+      if (p) fmt::print(" | {:>15.7g} {:>14.10g} {:>+7.2f}%", sv, *p, 100.0 * (sv / *p - 1.0));
+      else fmt::print(" | {:>15.7g} {:>14} {:>8}", sv, "-", "");
+    }
+    fmt::print("\n");
   }
   fmt::print("\nX_udot: eq. 15 with alpha_f = {:.6g}{}. Lamb: spheroid of the hull's length and volume.\n",
              hull.alpha_f > 0.0 ? hull.alpha_f : gi::lamb_factors_from_ratio(hull.length() / hull.main_diameter()).k1,
              hull.alpha_f > 0.0 ? " (hull file)" : " (Lamb k1 of l/D_b1)");
-  fmt::print("Right of '|': strip theory as the paper printed it (moments about the nose, fins per eq. 19) "
-             "against Table 3.\n");
+  if (table) {
+    fmt::print("Right of '|': strip theory about the table's point with its fin convention, against the hull "
+               "file's reference table.\n");
+  }
   if (!o.out.empty()) {
     write_fragment(o.out, o, hull, am, lamb);
     fmt::print("wrote {}\n", o.out);
@@ -158,7 +183,7 @@ void run(const AddedMassOptions& o) {
 void add_added_mass_command(CLI::App& app) {
   auto opts = std::make_shared<AddedMassOptions>();
   auto* cmd = app.add_subcommand("added-mass",
-                                 "Added mass from hull geometry: strip theory (eq. 15-20) vs Lamb's spheroid vs Table 3");
+                                 "Added mass from hull geometry: strip theory (eq. 15-20) vs Lamb's spheroid vs the hull file's reference table");
   cmd->add_option("--hull", opts->hull, "hull geometry file (YAML, docs/identification.md)")->required();
   cmd->add_option("--reference", opts->reference, "point the added inertia is about: cb (default) or nose");
   cmd->add_option("--convention", opts->convention,

@@ -8,6 +8,7 @@
 rho: 1030.0
 alpha_f: 0.047485        # eq. 15 factor the paper took from Blevins' tables (l/D between 5 and 7)
 hull:
+  shape: capped_cylinder   # elliptical nose, cylinder sections, elliptical tail (paper Fig. 4)
   nose: {length: 0.08414, radius: 0.08414}
   sections:
     - {length: 0.750, diameter: 0.16828}   # b1
@@ -19,3 +20,14 @@ fins:
     a_fin: 0.3038             # m, tip height from the axis (span 0.61 m); ASSUMED, solved
     x_leading_edge: 0.3799    # m from the nose; ASSUMED, solved
     chord: 0.1488             # m; ASSUMED, solved
+# The table the tool compares with: paper Table 3, computed about the nose tip with eq. 19 as printed.
+reference:
+  name: "paper Table 3"
+  about: nose
+  fin_convention: paper
+  X_udot: -0.7738890384
+  Y_vdot: -60.49746284
+  Z_wdot: -22.49920646
+  K_pdot: -0.8306898369
+  M_qdot: -15.85575167
+  N_rdot: -7.843744090
