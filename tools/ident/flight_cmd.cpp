@@ -1,8 +1,12 @@
 // glider-ident flight: identify the flight model (drag, lift, volume, ...) from a flight log and
 // validate it on the part of the log not used in the fit. The computation is in
 // model/identification/flight_*.h; this file reads the logs (Slocum CSVs, a generic CSV, the
-// project's LCM logs), prints the tables and writes the vehicle-file fragment. docs/flight_model.md.
+// project's LCM logs), prints the tables and writes the vehicle-file fragment; with --params it
+// applies such a fragment to a new log instead (predict and score only). docs/flight_model.md.
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -13,6 +17,7 @@
 
 #include <fmt/format.h>
 #include <lcm/lcm-cpp.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "commands.h"
 #include "glider_msgs/actuators_t.hpp"
@@ -20,6 +25,7 @@
 #include "glider_msgs/pressure_t.hpp"
 #include "glider_msgs/vehicle_state_t.hpp"
 #include "model/identification/flight_fit.h"
+#include "model/identification/flight_score.h"
 #include "model/identification/flight_seawater.h"
 
 namespace glider::ident {
@@ -47,6 +53,10 @@ struct FlightOptions {
   double huber = 1.5, speed_weight = 0.0, fit_min_depth = 5.0, eval_min_depth = 3.0;
   double input_delay = 0.0, delay_search = 4.0;
   bool raw_w = false;
+  std::string params;  // --params: apply this fitted model, predict only
+  double eval_max_depth = std::numeric_limits<double>::infinity();
+  double dvl_min_speed = 0.0, dvl_max_speed = std::numeric_limits<double>::infinity();
+  double dvl_median_window = 0.0, dvl_max_median_dev = std::numeric_limits<double>::infinity();
   bool input_delay_given = false;  // --input-delay on the command line: no search
 };
 
@@ -199,6 +209,78 @@ mi::FlightSeries from_lcm(const FlightOptions& o) {
   return s;
 }
 
+// The fragment `--out` writes, read back: the flight model to apply (--params). Every key of the
+// fragment is known; the derived ones (a_w, C_D1) must follow from the geometry, the report ones
+// (density_reference, hydro_equivalent, validation) are ignored. Unknown keys are refused.
+struct AppliedParams {
+  mi::FlightParams p;
+  std::string model = "dynamic";
+  double input_delay_s = 0.0;
+};
+
+AppliedParams read_params_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error("params file: cannot open '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("params file '" + path + "': YAML error: " + e.what());
+  }
+  const std::string where = "params file '" + path + "'";
+  const YAML::Node fm = root.IsMap() ? root["flight_model"] : YAML::Node();
+  if (!fm || !fm.IsMap()) throw std::runtime_error(where + ": missing map 'flight_model' (a glider-ident flight --out file)");
+  AppliedParams a;
+  mi::FlightParams& p = a.p;
+  struct Key {
+    const char* name;
+    double* target;  // nullptr: accepted, not used
+  };
+  double a_w = mi::kNaN, C_D1 = mi::kNaN;
+  const Key keys[] = {{"mass", &p.mass},       {"V_g", &p.V_g},
+                      {"C_D0", &p.C_D0},       {"a_h", &p.a_h},
+                      {"a_w", &a_w},           {"C_D1", &C_D1},
+                      {"epsilon", &p.epsilon}, {"pitch_scale", &p.pitch_scale},
+                      {"pitch_offset", &p.pitch_offset}, {"V_air", &p.V_air},
+                      {"S", &p.S},             {"aspect_ratio", &p.aspect_ratio},
+                      {"sweep", &p.sweep},     {"oswald", &p.oswald},
+                      {"C_D1_hull", &p.C_D1_hull}, {"k1", &p.k1},
+                      {"k2", &p.k2},           {"input_delay_s", &a.input_delay_s},
+                      {"density_reference", nullptr}};
+  for (auto it = fm.begin(); it != fm.end(); ++it) {
+    const std::string k = it->first.as<std::string>();
+    if (k == "model" || k == "hydro_equivalent" || k == "validation") continue;
+    if (std::none_of(std::begin(keys), std::end(keys), [&](const Key& x) { return k == x.name; }))
+      throw std::runtime_error(where + ": flight_model." + k + ": unknown key");
+  }
+  for (const Key& k : keys) {
+    const YAML::Node v = fm[k.name];
+    if (!v) {
+      if (k.target == &a.input_delay_s || k.target == nullptr) continue;  // optional
+      throw std::runtime_error(where + ": flight_model." + k.name + ": missing");
+    }
+    double x = 0.0;
+    try {
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(where + ": flight_model." + k.name + ": not a number");
+    }
+    if (!std::isfinite(x)) throw std::runtime_error(where + ": flight_model." + k.name + ": not finite");
+    if (k.target) *k.target = x;
+  }
+  a.model = fm["model"] ? fm["model"].as<std::string>() : "dynamic";
+  if (a.model != "dynamic" && a.model != "steady")
+    throw std::runtime_error(where + ": flight_model.model: must be dynamic or steady, got '" + a.model + "'");
+  if (!(p.mass > 0.0 && p.V_g > 0.0 && p.S > 0.0 && p.aspect_ratio > 0.0))
+    throw std::runtime_error(where + ": flight_model: mass, V_g, S and aspect_ratio must be > 0");
+  // The file prints a_w and C_D1 to 4 decimals: they must be the ones its geometry gives.
+  if (std::abs(a_w - p.a_w()) > 6e-5 || std::abs(C_D1 - p.C_D1()) > 6e-5)
+    throw std::runtime_error(fmt::format("{}: flight_model.a_w = {} and C_D1 = {} do not follow from aspect_ratio, "
+                                         "sweep and oswald ({:.4f}, {:.4f}): edit those, not the derived values",
+                                         where, a_w, C_D1, p.a_w(), p.C_D1()));
+  return a;
+}
+
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -230,24 +312,24 @@ void write_fragment(const std::string& path, const mi::FitReport& r, const Fligh
     << "flight_model:\n"
     << "  model: " << o.model << "\n"
     << fmt::format("  mass: {:.4f}            # kg, fixed\n", p.mass)
-    << fmt::format("  V_g: {:.7f}         # m^3 {}\n", p.V_g, se("V_g"))
-    << fmt::format("  C_D0: {:.5f}           # - {}\n", p.C_D0, se("C_D0"))
-    << fmt::format("  a_h: {:.4f}             # 1/rad hull lift slope {}\n", p.a_h, se("a_h"))
+    << fmt::format("  V_g: {:.9f}       # m^3 {}\n", p.V_g, se("V_g"))
+    << fmt::format("  C_D0: {:.7f}         # - {}\n", p.C_D0, se("C_D0"))
+    << fmt::format("  a_h: {:.6f}           # 1/rad hull lift slope {}\n", p.a_h, se("a_h"))
     << fmt::format("  a_w: {:.4f}             # 1/rad wing lift slope (from AR, sweep)\n", p.a_w())
     << fmt::format("  C_D1: {:.4f}            # 1/rad^2 induced drag\n", p.C_D1())
-    << fmt::format("  epsilon: {:.4g}         # 1/Pa hull compressibility {}\n", p.epsilon, se("epsilon"))
-    << fmt::format("  pitch_scale: {:.4f}     # - {}\n", p.pitch_scale, se("pitch_scale"))
-    << fmt::format("  pitch_offset: {:.5f}    # rad {}\n", p.pitch_offset, se("pitch_offset"))
-    << fmt::format("  V_air: {:.4g}           # m^3 trapped air at the surface {}\n", p.V_air, se("V_air"))
+    << fmt::format("  epsilon: {:.6g}         # 1/Pa hull compressibility {}\n", p.epsilon, se("epsilon"))
+    << fmt::format("  pitch_scale: {:.6f}   # - {}\n", p.pitch_scale, se("pitch_scale"))
+    << fmt::format("  pitch_offset: {:.7f}  # rad {}\n", p.pitch_offset, se("pitch_offset"))
+    << fmt::format("  V_air: {:.6g}           # m^3 trapped air at the surface {}\n", p.V_air, se("V_air"))
     << fmt::format("  S: {:.4f}               # m^2\n", p.S)
     << fmt::format("  aspect_ratio: {:.3f}\n", p.aspect_ratio)
-    << fmt::format("  sweep: {:.4f}           # rad\n", p.sweep)
+    << fmt::format("  sweep: {:.7f}        # rad\n", p.sweep)
     << fmt::format("  oswald: {:.3f}\n", p.oswald)
     << fmt::format("  C_D1_hull: {:.3f}       # 1/rad^2\n", p.C_D1_hull)
     << fmt::format("  k1: {:.3f}              # added-mass fraction along the hull\n", p.k1)
     << fmt::format("  k2: {:.3f}              # added-mass fraction across the hull\n", p.k2)
     << fmt::format("  density_reference: {:.2f}   # kg/m^3 mean in-situ density of the log\n", rho_mean)
-    << fmt::format("  input_delay_s: {:.2f}      # s pitch/ballast record behind the pressure record\n", r.input_delay_s)
+    << fmt::format("  input_delay_s: {:.3f}      # s pitch/ballast record behind the pressure record\n", r.input_delay_s)
     << "  # The same as the hydrodynamic coefficients of eq. 21 (D = (K_D0 + K_D alpha^2) V^2,\n"
     << "  # L = K_alpha alpha V^2) at density_reference:\n"
     << "  hydro_equivalent:\n"
@@ -262,15 +344,68 @@ void write_fragment(const std::string& path, const mi::FitReport& r, const Fligh
     << fmt::format("    U_bias_mps: {:.5f}\n", r.U_validation.bias);
 }
 
+// One row per sample. fit: in the fit part (0 with --params); validation: scored for w (the
+// validation part in the depth window; with --params every sample in the window); dvl_scored:
+// scored for U (of those, the DVL samples that pass the quality rule).
 void write_predictions(const std::string& path, const mi::FlightSeries& s, const mi::FlightDerived& d,
-                       const mi::FitReport& r) {
+                       const mi::FlightPrediction& pr, const std::vector<double>& w_model,
+                       const std::vector<unsigned char>& fit_mask, const mi::Scores& sc) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write '" + path + "'");
-  f << "time_s,depth_m,pitch_rad,w_meas_mps,w_model_mps,U_model_mps,U_meas_mps,alpha_rad,fit,validation\n";
+  f << "time_s,depth_m,pitch_rad,w_meas_mps,w_model_mps,U_model_mps,U_meas_mps,alpha_rad,fit,validation,dvl_scored\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
-    f << fmt::format("{:.3f},{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n", s.time_s[i], d.depth_m[i],
-                     s.pitch_rad[i], d.w_meas[i], r.w_model[i], r.prediction.U[i], s.speed_mps[i],
-                     r.prediction.alpha[i], int(r.fit_mask[i]), int(r.validation_mask[i]));
+    f << fmt::format("{:.3f},{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{}\n", s.time_s[i], d.depth_m[i],
+                     s.pitch_rad[i], d.w_meas[i], w_model[i], pr.U[i], s.speed_mps[i], pr.alpha[i],
+                     fit_mask.empty() ? 0 : int(fit_mask[i]), int(sc.w_mask[i]), int(sc.dvl_mask[i]));
+  }
+}
+
+mi::ScoreRules score_rules(const FlightOptions& o) {
+  mi::ScoreRules r;
+  r.min_depth_m = o.eval_min_depth;
+  r.max_depth_m = o.eval_max_depth;
+  r.dvl_min_speed_mps = o.dvl_min_speed;
+  r.dvl_max_speed_mps = o.dvl_max_speed;
+  r.dvl_median_window_s = o.dvl_median_window;
+  r.dvl_max_median_dev_mps = o.dvl_max_median_dev;
+  return r;
+}
+
+std::string rules_text(const mi::ScoreRules& r) {
+  std::string t = fmt::format("depth {:g} .. {:g} m; DVL speed {:g} .. {:g} m/s", r.min_depth_m, r.max_depth_m,
+                              r.dvl_min_speed_mps, r.dvl_max_speed_mps);
+  if (r.dvl_median_window_s > 0.0 && std::isfinite(r.dvl_max_median_dev_mps))
+    t += fmt::format(", within {:g} m/s of the +-{:g} s median", r.dvl_max_median_dev_mps, r.dvl_median_window_s);
+  return t;
+}
+
+void print_scores(const mi::Scores& sc, const std::string& part) {
+  std::cout << fmt::format("{:<34} {}\n", "w, " + part, cms(sc.w))
+            << fmt::format("{:<34} {}\n", "w, " + part + ", dives", cms(sc.w_dives))
+            << fmt::format("{:<34} {}\n", "w, " + part + ", climbs", cms(sc.w_climbs))
+            << fmt::format("{:<34} {}\n", "U vs DVL, " + part, cms(sc.U))
+            << fmt::format("{:<34} {}\n", "U vs DVL, " + part + ", dives", cms(sc.U_dives))
+            << fmt::format("{:<34} {}\n", "U vs DVL, " + part + ", climbs", cms(sc.U_climbs));
+}
+
+// --params: the fitted model applied to this log, predict only.
+void run_applied(const FlightOptions& o, const mi::FlightSeries& s, const mi::FlightDerived& d,
+                 const std::string& source, double rho_mean) {
+  const AppliedParams a = read_params_file(o.params);
+  const mi::ScoreRules rules = score_rules(o);
+  const mi::Application app =
+      mi::apply_flight_model(s, d, a.p, a.model == "steady" ? mi::FlightModelKind::kSteady : mi::FlightModelKind::kDynamic,
+                             a.input_delay_s, !o.raw_w, rules);
+  std::cout << fmt::format("glider-ident flight: {} ({} samples, {} dive-climb cycles, mean density {:.2f} kg/m^3)\n",
+                           source, s.size(), d.n_cycles, rho_mean)
+            << fmt::format("applied {} (model {}, input delay {:.1f} s): predict only, nothing fitted\n", o.params,
+                           a.model, a.input_delay_s)
+            << fmt::format("scored: {}\n\n", rules_text(rules));
+  std::cout << fmt::format("{:<34} {:>8} {:>8} {:>6}\n", "metric (model - measured)", "RMS cm/s", "bias", "n");
+  print_scores(app.scores, "scored");
+  if (!o.predictions.empty()) {
+    write_predictions(o.predictions, s, d, app.prediction, app.w_model, {}, app.scores);
+    std::cout << "wrote predictions " << o.predictions << "\n";
   }
 }
 
@@ -299,6 +434,10 @@ void run(const FlightOptions& o) {
   double rho_mean = 0.0;
   for (double r : s.density_kgm3) rho_mean += r;
   rho_mean /= static_cast<double>(s.size());
+  if (!o.params.empty()) {
+    run_applied(o, s, d, source, rho_mean);
+    return;
+  }
 
   const double split = std::isfinite(o.fit_until) ? o.fit_until : mi::split_time_at_fraction(s, d, o.fit_fraction);
   mi::FlightParams p0;
@@ -366,12 +505,16 @@ void run(const FlightOptions& o) {
             << fmt::format("{:<34} {}\n", "w, validation, no-skill constant", cms(r.w_validation_no_skill))
             << fmt::format("{:<34} {}\n", "U vs logged speed, fit part", cms(r.U_fit))
             << fmt::format("{:<34} {}\n", "U vs logged speed, validation", cms(r.U_validation));
+  const mi::ScoreRules rules = score_rules(o);
+  const mi::Scores sc = mi::score(s, d, r.w_model, r.prediction.U, r.validation_mask, rules);
+  std::cout << fmt::format("validation part scored: {}\n", rules_text(rules));
+  print_scores(sc, "validation");
   if (!o.out.empty()) {
     write_fragment(o.out, r, o, rho_mean, source);
     std::cout << "\nwrote vehicle-file fragment " << o.out << "\n";
   }
   if (!o.predictions.empty()) {
-    write_predictions(o.predictions, s, d, r);
+    write_predictions(o.predictions, s, d, r.prediction, r.w_model, r.fit_mask, sc);
     std::cout << "wrote predictions " << o.predictions << "\n";
   }
 }
@@ -438,8 +581,23 @@ void add_flight_command(CLI::App& app) {
                   "search the input delay in [-X, X] s (0.5 s steps; off when --input-delay is given)")
       ->capture_default_str();
   cmd->add_flag("--raw-w", o->raw_w, "compare the instantaneous model w with w_meas (no measurement operator)");
+  cmd->add_option("--eval-max-depth", o->eval_max_depth, "score only shallower than this, m (default: no limit)");
+  cmd->add_option("--dvl-min-speed", o->dvl_min_speed, "DVL quality rule: score logged speeds >= this, m/s")
+      ->capture_default_str();
+  cmd->add_option("--dvl-max-speed", o->dvl_max_speed, "DVL quality rule: score logged speeds <= this, m/s");
+  cmd->add_option("--dvl-median-window", o->dvl_median_window,
+                  "DVL quality rule: half-window (s) of the running median for spike rejection");
+  cmd->add_option("--dvl-max-median-dev", o->dvl_max_median_dev,
+                  "DVL quality rule: drop logged speeds further than this from the running median, m/s");
   cmd->add_option("--out", o->out, "write the vehicle-file fragment (YAML) here");
   cmd->add_option("--predictions", o->predictions, "write per-sample measured and modelled w, U (CSV) here");
+  auto* params = cmd->add_option("--params", o->params,
+                                 "apply this fitted model (an --out file) to the log: predict and score only");
+  for (const char* fit_only : {"--fit", "--fit-fraction", "--fit-until", "--model", "--mass", "--V-g", "--C-D0",
+                               "--a-h", "--epsilon", "--area", "--aspect-ratio", "--sweep-deg", "--k1", "--k2",
+                               "--pitch-scale", "--pitch-offset", "--V-air", "--huber", "--speed-weight",
+                               "--fit-min-depth", "--input-delay", "--delay-search", "--out"})
+    params->excludes(cmd->get_option(fit_only));
   cmd->callback([o, cmd] {
     o->input_delay_given = cmd->count("--input-delay") > 0;
     run(*o);
