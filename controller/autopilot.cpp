@@ -205,7 +205,7 @@ void Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
   // Inflections, anticipated with the pump's depth-dependent rate.
   if (!turning_) {
     if (descending) {
-      const double over = planner_.overshoot(true, z, w, m_b_now, m_b_neutral);
+      const double over = planner_.overshoot(true, z, std::max(w, 0.0), m_b_now, m_b_neutral);
       const bool at_bottom = z + over >= leg.dive_depth ||
                              (leg.dive_altitude > 0.0 && nav.altitude >= 0.0 && nav.altitude - over <= leg.dive_altitude);
       if (at_bottom) {
@@ -223,7 +223,7 @@ void Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
         enter_climb(in);
       }
     } else {
-      const double over = planner_.overshoot(false, z, w, m_b_now, m_b_neutral);
+      const double over = planner_.overshoot(false, z, std::max(-w, 0.0), m_b_now, m_b_neutral);
       if (z - over <= leg.climb_depth) {
         ++yo_in_leg_;
         ++yos_;

@@ -42,7 +42,10 @@ double HeadingControl::hold(double dt) { return slew(0.0, dt); }
 
 double HeadingControl::step(double psi_d, double psi, double psi_dot, double b, double dt) {
   if (std::abs(b) < 1e-4 || !std::isfinite(psi) || !std::isfinite(psi_dot)) return hold(dt);
-  const double e = wrap_pi(psi_d - psi);
+  double e = wrap_pi(psi_d - psi);
+  // Near +-pi keep turning the way we turn: no flip-flop across the wrap.
+  if (std::abs(e) > 2.8 && e * last_error_ < 0.0) e = std::copysign(2.0 * kPi - std::abs(e), last_error_);
+  last_error_ = e;
   // The turn opposes the rudder's direct yaw moment K_N_delta: it is made by the bank.
   const bool reversed = b * p_->hydro.K_N_delta < 0.0;
   const double T = reversed ? k_.time_constant_reversed : k_.time_constant;
@@ -52,7 +55,7 @@ double HeadingControl::step(double psi_d, double psi, double psi_dot, double b, 
   const double raw = (r_d + integral_ + k_d * (r_d - psi_dot)) / b;
   // Anti-windup: integrate only while the command is not saturated in the direction of the error.
   const bool saturated = std::abs(raw) >= lim && (raw > 0) == (e / b > 0);
-  if (!saturated && std::abs(e) >= k_.error_deadband)
+  if (!saturated && !reversed && std::abs(e) >= k_.error_deadband)
     integral_ = std::clamp(integral_ + k_.k_i * e * dt, -k_.integral_limit, k_.integral_limit);
   return slew(raw, dt);
 }

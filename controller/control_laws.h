@@ -54,11 +54,12 @@ class HeadingControl {
     double error_deadband = 0.0087;  // rad: inside it (and turning slowly) the integral rests
     // Where the turn comes from the bank, against the rudder's own yaw moment (UPPGlider climbs),
     // the response starts the wrong way (non-minimum phase): a slower loop without rate damping.
-    double time_constant_reversed = 90.0;  // s
+    // The integral is held there (it learns in the dives).
+    double time_constant_reversed = 150.0;  // s
     double k_d_reversed = 0.0;
   };
   explicit HeadingControl(const model::VehicleParams& p) : p_(&p) {}
-  void reset() { integral_ = 0.0; command_ = 0.0; sent_ = 0.0; }
+  void reset() { integral_ = 0.0; command_ = 0.0; sent_ = 0.0; last_error_ = 0.0; }
   // b: turn rate per rudder angle (1/s) of the phase flown; 0: no steering (rudder centred).
   double step(double psi_d, double psi, double psi_dot, double b, double dt);
   double hold(double dt);  // centre the rudder at the command rate, integral held
@@ -70,6 +71,7 @@ class HeadingControl {
   double integral_ = 0.0;
   double command_ = 0.0;  // rate-limited command
   double sent_ = 0.0;     // last value sent (quantised by command_step)
+  double last_error_ = 0.0;
 };
 
 // Where to turn: the depth at which to start an inflection so that the vehicle turns at the band

@@ -38,6 +38,11 @@ struct ClosedLoopOptions {
   double start_depth = 1.0;
   double start_heading = 0.0;
   double density = 1025.0;  // kg/m^3
+  // A uniform current is simulated exactly by Galilean invariance: the plant flies in still water
+  // (the water's frame) and the current's drift c t is added to the position. (The plant's own
+  // current, plant_current = true, puts the inertial velocity into the added-mass terms and makes a
+  // spurious Munk yaw moment that turns the vehicle into the current: docs/controller.md.)
+  bool plant_current = false;
 };
 
 class ClosedLoop {
@@ -54,6 +59,7 @@ class ClosedLoop {
     s.attitude = model::quaternion_from_euler(0.0, 0.0, o.start_heading);
     s.r_p = {p.moving_mass.r_p1_min, p.moving_mass.r_p2, p.moving_mass.r_p3};
     s.m_b = p.pump.m_b_min;
+    if (o.plant_current) s.v = s.attitude.toRotationMatrix().transpose() * o.current_ned;  // drifting
     plant_.set_state(s);
     cmd_ = {s.r_p.x(), s.m_b, 0.0};
   }
@@ -66,11 +72,11 @@ class ClosedLoop {
     const Eigen::Vector3d c = plant_.environment().current(s.position.z());
     in.nav.utime = in.utime;
     in.nav.valid = in.nav.healthy = true;
-    in.nav.position_ned = s.position;
+    in.nav.position_ned = position();
     in.nav.euler = model::euler_from_quaternion(s.attitude);
     in.nav.velocity_body = s.v - R.transpose() * c;
     in.nav.omega_body = s.omega;
-    in.nav.current_ne = c.head<2>();
+    in.nav.current_ne = opt_.plant_current ? Eigen::Vector2d(c.head<2>()) : Eigen::Vector2d(opt_.current_ned.head<2>());
     in.nav.depth_rate = (R * s.v).z();
     in.nav.water_density = plant_.environment().density(s.position.z());
     in.actuators.moving_mass = {s.r_p.x(), true, true};
@@ -101,7 +107,7 @@ class ClosedLoop {
       Sample smp;
       smp.t = plant_.time();
       const model::State& s = plant_.state();
-      smp.position = s.position;
+      smp.position = position();
       const Eigen::Vector3d e = model::euler_from_quaternion(s.attitude);
       smp.theta = e.y();
       smp.psi = e.z();
@@ -120,6 +126,12 @@ class ClosedLoop {
   }
 
   void command(OperatorCommandKind k) { next_command_.kind = k; }
+  // Position over the ground (NED, m): the plant's, plus the drift of a simulated current.
+  Eigen::Vector3d position() const {
+    Eigen::Vector3d p = plant_.state().position;
+    if (!opt_.plant_current) p += plant_.time() * Eigen::Vector3d(opt_.current_ned.x(), opt_.current_ned.y(), 0.0);
+    return p;
+  }
   model::Plant& plant() { return plant_; }
   Autopilot& autopilot() { return autopilot_; }
 
@@ -134,7 +146,7 @@ class ClosedLoop {
   static model::Environment environment(const ClosedLoopOptions& o) {
     model::Environment env;
     env.set_density(o.density);
-    env.set_current(o.current_ned);
+    if (o.plant_current) env.set_current(o.current_ned);
     return env;
   }
   static model::IntegratorSettings settings(const ClosedLoopOptions& o) {
