@@ -4,6 +4,7 @@
 // control_dt, the plant (RK4) every plant_dt. Faults are injected by a hook on each tick.
 #include <cmath>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,12 @@ struct ClosedLoopOptions {
   // current, plant_current = true, puts the inertial velocity into the added-mass terms and makes a
   // spurious Munk yaw moment that turns the vehicle into the current: docs/controller.md.)
   bool plant_current = false;
+  // Gaussian noise on the estimate (1 sigma; fixed seed: the run is repeatable).
+  double noise_angle = 0.0;       // rad, on phi theta psi
+  double noise_depth = 0.0;       // m, on z (and the measured depth)
+  double noise_depth_rate = 0.0;  // m/s
+  double noise_velocity = 0.0;    // m/s, on each body velocity component
+  unsigned seed = 1;
 };
 
 class ClosedLoop {
@@ -53,18 +60,19 @@ class ClosedLoop {
   using CommandHook = std::function<void(double t, model::ActuatorCommands&)>;
 
   ClosedLoop(const model::VehicleParams& p, const Mission& m, const ClosedLoopOptions& o = {})
-      : params_(p), opt_(o), plant_(p, environment(o), settings(o)), autopilot_(p, m) {
+      : params_(p), opt_(o), plant_(p, environment(o), settings(o)), autopilot_(p, m), rng_(o.seed) {
     model::State s;
     s.position = {0.0, 0.0, o.start_depth};
     s.attitude = model::quaternion_from_euler(0.0, 0.0, o.start_heading);
-    s.r_p = {p.moving_mass.r_p1_min, p.moving_mass.r_p2, p.moving_mass.r_p3};
-    s.m_b = p.pump.m_b_min;
+    // Launched: the actuators already at the first dive's feed-forward.
+    s.r_p = {m.legs.at(0).dive.r_p1, p.moving_mass.r_p2, p.moving_mass.r_p3};
+    s.m_b = m.legs.at(0).dive.m_b;
     if (o.plant_current) s.v = s.attitude.toRotationMatrix().transpose() * o.current_ned;  // drifting
     plant_.set_state(s);
     cmd_ = {s.r_p.x(), s.m_b, 0.0};
   }
 
-  ControllerInput input_from_truth() const {
+  ControllerInput input_from_truth() {
     const model::State& s = plant_.state();
     ControllerInput in;
     in.utime = static_cast<std::int64_t>(std::llround(plant_.time() * 1e6));
@@ -79,12 +87,18 @@ class ClosedLoop {
     in.nav.current_ne = opt_.plant_current ? Eigen::Vector2d(c.head<2>()) : Eigen::Vector2d(opt_.current_ned.head<2>());
     in.nav.depth_rate = (R * s.v).z();
     in.nav.water_density = plant_.environment().density(s.position.z());
+    if (opt_.noise_angle > 0.0 || opt_.noise_depth > 0.0 || opt_.noise_depth_rate > 0.0 || opt_.noise_velocity > 0.0) {
+      for (int i = 0; i < 3; ++i) in.nav.euler(i) += opt_.noise_angle * normal_(rng_);
+      in.nav.position_ned.z() += opt_.noise_depth * normal_(rng_);
+      in.nav.depth_rate += opt_.noise_depth_rate * normal_(rng_);
+      for (int i = 0; i < 3; ++i) in.nav.velocity_body(i) += opt_.noise_velocity * normal_(rng_);
+    }
     in.actuators.moving_mass = {s.r_p.x(), true, true};
     in.actuators.ballast_pump = {s.m_b, true, true};
     in.actuators.rudder = {s.delta_r, true, true};
     VehicleStatus& st = in.status;
     st.imu_stale = st.pressure_stale = false;
-    st.depth_measured = s.position.z();
+    st.depth_measured = in.nav.position_ned.z();
     st.depth_measured_valid = true;
     st.battery_voltage = 15.0;
     st.battery_valid = true;
@@ -162,6 +176,8 @@ class ClosedLoop {
   Autopilot autopilot_;
   model::ActuatorCommands cmd_;
   OperatorCommand next_command_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
 };
 
 }  // namespace glider::controller::sim
