@@ -118,9 +118,6 @@ bool Autopilot::leg_done(std::int64_t utime) const {
 
 void Autopilot::next_leg(const ControllerInput& in) {
   ++leg_;
-  yo_in_leg_ = 0;
-  waypoint_ = 0;
-  waypoints_done_ = false;
   leg_start_utime_ = in.utime;
   if (leg_ >= static_cast<int>(mission_.legs.size())) {
     leg_ = static_cast<int>(mission_.legs.size()) - 1;
@@ -128,6 +125,9 @@ void Autopilot::next_leg(const ControllerInput& in) {
     m_b_cmd_ = vehicle_.pump.m_b_min;
     return;
   }
+  yo_in_leg_ = 0;
+  waypoint_ = 0;
+  waypoints_done_ = false;
   enter_descend(in);
 }
 
@@ -136,8 +136,16 @@ double Autopilot::heading_target(const ControllerInput& in, double horizontal) {
   if (leg.has_heading) return leg.heading;
   if (leg.waypoints.empty()) return in.nav.euler.z();
   const Eigen::Vector2d pos = in.nav.position_ned.head<2>();
+  // The last waypoint before a surfacing is given up early enough to surface at it.
+  const bool surfacing_next = leg.surface_after || leg_ + 1 >= static_cast<int>(mission_.legs.size());
+  const double surface_run = std::max(in.nav.position_ned.z(), 0.0) / std::tan(mission_.surfacing_glide_angle);
+  auto radius = [&](int k) {
+    return k + 1 == static_cast<int>(leg.waypoints.size()) && surfacing_next
+               ? std::max(mission_.waypoint_radius, surface_run)
+               : mission_.waypoint_radius;
+  };
   while (!waypoints_done_ &&
-         (leg.waypoints[static_cast<std::size_t>(waypoint_)].north_east - pos).norm() < mission_.waypoint_radius) {
+         (leg.waypoints[static_cast<std::size_t>(waypoint_)].north_east - pos).norm() < radius(waypoint_)) {
     if (waypoint_ + 1 < static_cast<int>(leg.waypoints.size())) {
       ++waypoint_;
     } else {
@@ -170,7 +178,7 @@ void Autopilot::count_energy(const ActuatorsFeedback& fb) {
   have_fb_ = true;
 }
 
-void Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out) {
+bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out) {
   const Leg& leg = mission_.legs[static_cast<std::size_t>(leg_)];
   const NavState& nav = in.nav;
   const double z = nav.position_ned.z();
@@ -178,6 +186,19 @@ void Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
   const double theta = nav.euler.y();
   double xi = 0.0, horizontal = 0.0;
   glide_of(nav, xi, horizontal);
+  if (!leg.waypoints.empty()) {
+    (void)heading_target(in, horizontal);
+    if (waypoints_done_) {
+      // The last waypoint reached: surface here (or go on with the next leg), not a yo further on.
+      turning_ = false;
+      if (leg.surface_after || leg_ + 1 >= static_cast<int>(mission_.legs.size())) {
+        enter_surface();
+        return true;
+      }
+      next_leg(in);
+      return false;  // fly the new leg
+    }
+  }
   const double m_b_now = in.actuators.ballast_pump.valid ? in.actuators.ballast_pump.position : m_b_cmd_;
   GlideSetpoint neutral = leg.dive;
   neutral.m0 = 0.0;
@@ -244,7 +265,7 @@ void Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
       }
     }
   }
-  if (mode_ != MissionMode::kDescend && mode_ != MissionMode::kClimb) return;  // surfacing or next leg set
+  if (mode_ != MissionMode::kDescend && mode_ != MissionMode::kClimb) return true;  // surfacing
 
   const Leg& lg = mission_.legs[static_cast<std::size_t>(leg_)];
   const bool dive = mode_ == MissionMode::kDescend;
@@ -267,6 +288,7 @@ void Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
   st.target_pitch = theta_d;
   st.target_heading = psi_d;
   st.target_glide_angle = gs.xi;
+  return true;
 }
 
 ControllerOutput Autopilot::step(const ControllerInput& in) {
@@ -305,7 +327,8 @@ ControllerOutput Autopilot::step(const ControllerInput& in) {
       break;
     case MissionMode::kDescend:
     case MissionMode::kClimb:
-      fly(in, dt, out);
+      for (std::size_t i = 0; i <= mission_.legs.size() && !fly(in, dt, out); ++i) {
+      }
       if (mode_ == MissionMode::kDescend || mode_ == MissionMode::kClimb) break;
       [[fallthrough]];
     case MissionMode::kSurface:

@@ -32,7 +32,9 @@ class Autopilot {
   double ballast_for(const GlideSetpoint& g, double density) const;
   double heading_target(const ControllerInput& in, double horizontal);
   void count_energy(const ActuatorsFeedback& fb);
-  void fly(const ControllerInput& in, double dt, ControllerOutput& out);
+  // Guidance and control of one tick in kDescend / kClimb; false when it changed the leg and must
+  // run again for the new one.
+  bool fly(const ControllerInput& in, double dt, ControllerOutput& out);
 
   model::VehicleParams vehicle_;
   Mission mission_;

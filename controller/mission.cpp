@@ -330,6 +330,13 @@ Mission parse_mission_yaml(const std::string& text, const std::string& file, con
     m.legs.push_back(parse_leg(s, m, p));
   }
   top.finish();
+  try {
+    const double m0 = model::net_buoyancy_of_ballast(p, p.pump.m_b_min);
+    const model::SteadyGlide g = model::solve_glide_from_controls(p, m0, p.moving_mass.r_p1_min);
+    if (g.xi > 0.0) m.surfacing_glide_angle = g.xi;
+  } catch (const model::SteadyGlideError&) {
+    // No steady surfacing glide: no anticipation (the vehicle rises where it gives up the waypoint).
+  }
   return m;
 }
 

@@ -93,6 +93,9 @@ struct AbortLimits {
 };
 
 struct Mission {
+  // Glide path angle (rad, > 0) of the surfacing trim (m_b_min, r_p1_min) at nominal density:
+  // a last waypoint is given up this far ahead (depth / tan) so that the vehicle surfaces at it.
+  double surfacing_glide_angle = 1.5707963267948966;
   std::string name;
   std::string file;
   bool has_origin = false;
