@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "estimator/measurement_models.h"
 #include "model/state.h"
 
@@ -218,7 +220,7 @@ void Ekf::propagate_to(std::int64_t t_us, const ActuatorSnapshot& a) {
     Covariance F;
     process_.propagate(x_, u, dt, J_, vd, &F);
     P_ = F * P_ * F.transpose();
-    process_.add_process_noise(P_, u, dt);
+    process_.add_process_noise(P_, x_, u, dt);
     clamp_covariance();
     t_ += step;
   }
@@ -243,10 +245,10 @@ bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Ei
   const double nis = y.dot(S.inverse() * y);
   health_.test_ratio[idx(s)] = ratio;
   health_.nis[idx(s)] = nis;
-  // Running mean of NIS per degree of freedom; one sample counts at most gate^2 (a short burst of
-  // outliers does not mark the filter unhealthy, a NIS that stays high does).
-  const double dt = m.nis_utime > 0 ? std::max(0.0, (utime - m.nis_utime) * 1e-6) : cfg_.nis_time_constant;
-  const double alpha = std::min(1.0, dt / cfg_.nis_time_constant);
+  // Running mean of NIS per degree of freedom; one sample counts at most gate^2 and weighs at most
+  // 1/5 (a short burst of outliers does not mark the filter unhealthy, a NIS that stays high does).
+  const double dt = m.nis_utime > 0 ? std::max(0.0, (utime - m.nis_utime) * 1e-6) : 0.0;
+  const double alpha = std::min(0.2, dt / cfg_.nis_time_constant);
   m.nis_avg += alpha * (std::min(nis / M, gate * gate) - m.nis_avg);
   m.nis_utime = utime;
 

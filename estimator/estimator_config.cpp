@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/LU>
 #include <yaml-cpp/yaml.h>
 
 namespace glider::estimator {
@@ -28,6 +29,9 @@ void EstimatorConfig::validate() const {
   non_negative(gyro_bias_random_walk, "gyro_bias_random_walk");
   non_negative(accel_bias_random_walk, "accel_bias_random_walk");
   positive(velocity_process_noise, "velocity_process_noise");
+  positive(surface_velocity_process_noise, "surface_velocity_process_noise");
+  require(std::isfinite(surface_depth) && surface_depth >= 0.0 && surface_depth < 10.0, "surface_depth",
+          "must be in [0, 10) m");
   non_negative(position_process_noise, "position_process_noise");
   non_negative(current_random_walk, "current_random_walk");
   non_negative(buoyancy_random_walk, "buoyancy_random_walk");
@@ -180,6 +184,9 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"gyro_bias_random_walk", {&c.gyro_bias_random_walk, 0.0, 1.0}},
       {"accel_bias_random_walk", {&c.accel_bias_random_walk, 0.0, 1.0}},
       {"velocity_process_noise", {&c.velocity_process_noise, 1e-7, 10.0}},
+      {"surface_velocity_process_noise", {&c.surface_velocity_process_noise, 1e-7, 10.0}},
+      {"surface_depth", {&c.surface_depth, 0.0, 9.99}},
+
       {"position_process_noise", {&c.position_process_noise, 0.0, 10.0}},
       {"current_random_walk", {&c.current_random_walk, 0.0, 1.0}},
       {"buoyancy_random_walk", {&c.buoyancy_random_walk, 0.0, 1.0}},

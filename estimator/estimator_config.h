@@ -29,6 +29,12 @@ struct EstimatorConfig {
   double gyro_bias_random_walk = 2.0e-5;    // rad/s^2/sqrt(Hz)
   double accel_bias_random_walk = 1.0e-4;   // m/s^3/sqrt(Hz)
   double velocity_process_noise = 2.0e-3;   // m/s^2/sqrt(Hz): what the glider model leaves out
+  // At the surface (estimated depth < surface_depth) the model's forces hang on the submerged
+  // fraction of the hull, which a few mm of depth error change by newtons, and the model there is
+  // a simplification (heave-damping stand-in, added mass kept at its submerged value): more
+  // velocity noise there (docs/estimator.md).
+  double surface_velocity_process_noise = 0.005;  // m/s^2/sqrt(Hz)
+  double surface_depth = 0.5;                     // m
   double position_process_noise = 1.0e-3;   // m/sqrt(s)
   double current_random_walk = 2.0e-4;      // m/s/sqrt(s)
   double buoyancy_random_walk = 2.0e-5;     // kg/sqrt(s)
@@ -86,7 +92,7 @@ struct EstimatorConfig {
   double initial_depth_sigma = 0.05;      // m
   double initial_tilt_sigma = 0.05;       // rad (roll, pitch from the accelerometer)
   double initial_heading_sigma = 0.1;     // rad
-  double initial_velocity_sigma = 0.2;    // m/s
+  double initial_velocity_sigma = 0.05;   // m/s (switched on floating: through-water speed ~0)
   double initial_gyro_bias_sigma = 0.01;  // rad/s
   double initial_accel_bias_sigma = 0.05; // m/s^2
   double initial_current_sigma = 0.2;     // m/s

@@ -118,7 +118,7 @@ void GliderProcess::propagate(NavState& x, const ProcessInput& u, double dt, con
   x.v += v_dot * dt;
 }
 
-void GliderProcess::add_process_noise(Covariance& P, const ProcessInput& u, double dt) const {
+void GliderProcess::add_process_noise(Covariance& P, const NavState& x, const ProcessInput& u, double dt) const {
   const EstimatorConfig& c = cfg_;
   const double g2 = u.gyro_ok ? c.gyro_noise_density * c.gyro_noise_density
                               : c.gyro_fault_rate_noise * c.gyro_fault_rate_noise;
@@ -127,7 +127,7 @@ void GliderProcess::add_process_noise(Covariance& P, const ProcessInput& u, doub
   };
   add(kIdxP, 3, c.position_process_noise);
   for (int k = 0; k < 3; ++k) P(kIdxTh + k, kIdxTh + k) += g2 * dt;
-  add(kIdxV, 3, c.velocity_process_noise);
+  add(kIdxV, 3, x.p.z() < c.surface_depth ? c.surface_velocity_process_noise : c.velocity_process_noise);
   add(kIdxBg, 3, c.gyro_bias_random_walk);
   add(kIdxBa, 3, c.accel_bias_random_walk);
   add(kIdxC, 2, c.current_random_walk);

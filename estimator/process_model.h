@@ -54,7 +54,7 @@ class GliderProcess {
   void propagate(NavState& x, const ProcessInput& u, double dt, const DynamicsJacobian& J,
                  const Eigen::Vector3d& v_dot, Covariance* F) const;
   // Discrete process noise of a step of dt (diagonal).
-  void add_process_noise(Covariance& P, const ProcessInput& u, double dt) const;
+  void add_process_noise(Covariance& P, const NavState& x, const ProcessInput& u, double dt) const;
 
   double gravity() const { return g_; }
   const model::Plant& plant() const { return plant_; }

@@ -1,0 +1,143 @@
+#pragma once
+// Flies a sawtooth (flight_harness.h) with a sensor source, runs the Ekf on it and measures what
+// the issue asks for: attitude and depth RMS, the horizontal error at each surfacing against the
+// distance run under water, for the filter and for a constant-speed attitude-only dead reckoning
+// (what a Slocum does on board), the current error, and NEES against the truth.
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Cholesky>
+
+#include "estimator/ekf.h"
+#include "tests/estimator/flight_harness.h"
+
+namespace glider::estimator::testing {
+
+struct Surfacing {
+  double distance = 0.0;   // m over ground since the dive started
+  double ekf_error = 0.0;  // m, horizontal, before the first GPS fix
+  double dr_error = 0.0;   // m, the dead reckoning's
+  double time = 0.0;       // s
+};
+
+struct RunMetrics {
+  double attitude_rms = 0.0;  // rad (rotation angle)
+  double depth_rms = 0.0;     // m
+  std::vector<Surfacing> surfacings;
+  double current_error = 0.0;  // m/s, |c_est - c_true| at the end (after the last surfacing's fixes)
+  double current_error_after_two = -1.0;  // m/s, 30 s into the 2nd surfacing's fixes
+  double nees_sum = 0.0;       // sum over samples of e' P^-1 e (18 dof)
+  int nees_samples = 0;
+  std::vector<double> nees;    // per sample (one per 10 s)
+  bool always_healthy_after_init = true;
+  std::uint32_t fault_bits_seen = 0;
+  std::uint32_t late = 0;
+  double sim_time = 0.0;
+};
+
+// Sensors: any class with bool tick(SawtoothFlight&, EstimatorInput&) and gyro_bias(), accel_bias().
+template <typename Sensors>
+RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double warmup = 20.0) {
+  RunMetrics m;
+  EstimatorInput in;
+  double att2 = 0.0, dep2 = 0.0;
+  long n = 0;
+  std::deque<std::pair<std::int64_t, NavState>> truth_hist;
+  Phase last_phase = f.phase();
+  Eigen::Vector2d dr = Eigen::Vector2d::Zero(), last_true = f.plant().state().position.head<2>();
+  double dist = 0.0;
+  double next_nees = warmup;
+  double surface_since = -1.0;
+  while (sensors.tick(f, in)) {
+    // Truth at the sample time (for NEES at the filter's delayed time).
+    NavState tr = f.truth_nav();
+    tr.bg = sensors.gyro_bias();
+    tr.ba = sensors.accel_bias();
+    truth_hist.emplace_back(in.imu.utime, tr);
+    while (truth_hist.size() > 200) truth_hist.pop_front();
+
+    ekf.step(in);
+    const Estimate& e = ekf.estimate();
+    const double t = f.time();
+    const model::State& s = f.plant().state();
+    const Eigen::Vector2d p_true = s.position.head<2>();
+    if (f.phase() == Phase::kDive || f.phase() == Phase::kClimb) dist += (p_true - last_true).norm();
+    last_true = p_true;
+
+    if (e.initialised && t > warmup) {
+      const double a = attitude_error(e.attitude, s.attitude);
+      att2 += a * a;
+      dep2 += (e.position_ned.z() - s.position.z()) * (e.position_ned.z() - s.position.z());
+      ++n;
+      if (!ekf.health().healthy && m.always_healthy_after_init) {
+        m.always_healthy_after_init = false;
+        const EstimatorHealth& h = ekf.health();
+        std::printf("first unhealthy at %.1f s: cov %d nis_high %d faults 0x%x nis %.2f %.2f %.2f %.2f %.2f\n", t,
+                    h.covariance_bound_exceeded, h.nis_high, h.fault_bits, h.nis[0], h.nis[1], h.nis[2], h.nis[3],
+                    h.nis[4]);
+      }
+      m.fault_bits_seen |= ekf.health().fault_bits;
+    }
+    // Dead reckoning: reset at the dive start to the filter's (GPS-fixed) position; then the
+    // constant glide speed along the estimated pitch and heading, no current.
+    if (f.phase() == Phase::kDive && last_phase == Phase::kSurface) {
+      dr = e.position_ned.head<2>();
+      dist = 0.0;
+    }
+    if (f.phase() == Phase::kDive || f.phase() == Phase::kClimb) {
+      const double V = f.phase() == Phase::kDive ? f.dive().V : f.climb().V;
+      const double alpha = f.phase() == Phase::kDive ? f.dive().alpha : f.climb().alpha;
+      const double vh = V * std::cos(e.euler.y() - alpha);
+      dr += 0.02 * vh * Eigen::Vector2d(std::cos(e.euler.z()), std::sin(e.euler.z()));
+    }
+    if (f.phase() == Phase::kSurface && last_phase == Phase::kClimb) {
+      Surfacing su;
+      su.distance = dist;
+      su.ekf_error = (e.position_ned.head<2>() - p_true).norm();
+      su.dr_error = (dr - p_true).norm();
+      su.time = t;
+      m.surfacings.push_back(su);
+      surface_since = t;
+    }
+    if (m.surfacings.size() == 2 && surface_since > 0.0 && t > surface_since + 45.0 && m.current_error_after_two < 0) {
+      m.current_error_after_two = (e.current_ne - f.plant().environment().current(0.0).head<2>()).norm();
+    }
+    last_phase = f.phase();
+    // NEES every 10 s at the filter's own time.
+    if (e.initialised && t > next_nees) {
+      next_nees += 10.0;
+      for (const auto& [ut, x] : truth_hist) {
+        if (ut != ekf.filter_utime()) continue;
+        const ErrorVector err = difference(x, ekf.state());
+        const double q = err.dot(ekf.covariance().ldlt().solve(err));
+        m.nees.push_back(q);
+        m.nees_sum += q;
+        ++m.nees_samples;
+        break;
+      }
+    }
+  }
+  m.attitude_rms = n > 0 ? std::sqrt(att2 / static_cast<double>(n)) : 0.0;
+  m.depth_rms = n > 0 ? std::sqrt(dep2 / static_cast<double>(n)) : 0.0;
+  m.current_error = (ekf.estimate().current_ne - f.plant().environment().current(0.0).head<2>()).norm();
+  m.late = ekf.health().late_samples;
+  m.sim_time = f.time();
+  return m;
+}
+
+inline void print_metrics(const char* name, const RunMetrics& m) {
+  std::printf("%s: %.0f s, attitude RMS %.3f deg, depth RMS %.4f m, current error %.4f m/s (after 2: %.4f), "
+              "NEES mean %.2f (18 dof, %d samples), faults seen 0x%x, healthy %d\n",
+              name, m.sim_time, m.attitude_rms / kDeg, m.depth_rms, m.current_error, m.current_error_after_two,
+              m.nees_samples ? m.nees_sum / m.nees_samples : 0.0, m.nees_samples, m.fault_bits_seen,
+              m.always_healthy_after_init);
+  for (const Surfacing& s : m.surfacings)
+    std::printf("  surfacing at %.0f s: run %.1f m, EKF %.2f m (%.2f %%), DR %.2f m (%.2f %%), ratio DR/EKF %.1f\n",
+                s.time, s.distance, s.ekf_error, 100.0 * s.ekf_error / s.distance, s.dr_error,
+                100.0 * s.dr_error / s.distance, s.dr_error / std::max(s.ekf_error, 1e-9));
+}
+
+}  // namespace glider::estimator::testing
