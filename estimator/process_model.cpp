@@ -109,7 +109,8 @@ void GliderProcess::propagate(NavState& x, const ProcessInput& u, double dt, con
     f.block<3, 1>(kIdxV, kIdxMb) = J.d_mb * dt;
     f.block<3, 1>(kIdxV, kIdxP + 2) = J.d_z * dt;
     if (u.gyro_ok) {
-      f.block<3, 3>(kIdxTh, kIdxBg) = -Eigen::Matrix3d::Identity() * dt;
+      // -J_r(omega dt) dt, J_r to first order: the bias enters through Exp((omega - b) dt).
+      f.block<3, 3>(kIdxTh, kIdxBg) = -(Eigen::Matrix3d::Identity() - 0.5 * skew(w * dt)) * dt;
       f.block<3, 3>(kIdxV, kIdxBg) = -J.d_omega * dt;
     }
   }

@@ -36,6 +36,7 @@ struct FlightConfig {
   double psi0 = 20.0 * kDeg;         // initial heading
   double rudder = 0.0;               // rad, during dives of odd number (a heading change)
   double gravity = 9.80665;
+  double density = 1025.0;           // kg/m^3 (the filter's default water_density)
   double plant_dt = 0.01;            // s
 };
 
@@ -45,8 +46,11 @@ class SawtoothFlight {
  public:
   SawtoothFlight(const model::VehicleParams& p, const FlightConfig& c)
       : cfg_(c), plant_(p, env(c), settings(c)) {
-    dive_ = model::solve_steady_glide_for_buoyancy(p, -c.xi, c.m0);
-    climb_ = model::solve_steady_glide_for_buoyancy(p, c.xi, c.m0);
+    model::SteadyGlideOptions o;
+    o.density = c.density;
+    o.gravity = c.gravity;
+    dive_ = model::solve_steady_glide_for_buoyancy(p, -c.xi, c.m0, o);
+    climb_ = model::solve_steady_glide_for_buoyancy(p, c.xi, c.m0, o);
     model::State s = plant_.state();
     s.position = Eigen::Vector3d(0.0, 0.0, 0.05);
     s.attitude = model::quaternion_from_euler(0.0, 0.0, c.psi0);
@@ -60,6 +64,7 @@ class SawtoothFlight {
     model::Environment e;
     e.set_current(c.current);
     e.set_gravity(c.gravity);
+    e.set_density(c.density);
     return e;
   }
   static model::IntegratorSettings settings(const FlightConfig& c) {
