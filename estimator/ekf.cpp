@@ -49,6 +49,7 @@ void Ekf::reset() {
   gps_.clear();
   monitors_ = {};
   act_ = {};
+  act_held_ = {};
   act_utime_ = 0;
   have_act_ = false;
   have_imu_ = have_mag_ = have_pressure_ = have_gps_ = false;
@@ -182,15 +183,18 @@ void Ekf::try_initialise() {
   var(kIdxMb, 1, cfg_.initial_buoyancy_sigma);
   t_ = first_imu_.utime;
   gyro_held_ = first_imu_.angular_rate;
+  act_held_ = act_;
   J_valid_ = false;
   imu_.clear();
   pressure_.clear();
   gps_.clear();
   initialised_ = true;
+  clamp_covariance();
 }
 
 void Ekf::clamp_covariance() {
-  P_ = 0.5 * (P_ + P_.transpose());
+  for (int i = 0; i < kN; ++i)
+    for (int j = i + 1; j < kN; ++j) P_(i, j) = P_(j, i) = 0.5 * (P_(i, j) + P_(j, i));
   const double vmin = cfg_.min_sigma * cfg_.min_sigma;
   for (int i = 0; i < kN; ++i) {
     const double v = P_(i, i);
@@ -206,9 +210,11 @@ void Ekf::clamp_covariance() {
   }
 }
 
-void Ekf::propagate_to(std::int64_t t_us, const ActuatorSnapshot& a) {
+void Ekf::propagate_to(std::int64_t t_us) {
   const std::int64_t max_step = to_us(cfg_.max_step);
-  const ProcessInput u = input(a);
+  // The actuators as of the last IMU sample fused (held like the gyro): what a sample that
+  // arrived late sees is what it would have seen on time.
+  const ProcessInput u = input(act_held_);
   while (t_ < t_us) {
     const std::int64_t step = std::min(max_step, t_us - t_);
     const double dt = static_cast<double>(step) * 1e-6;
@@ -293,7 +299,8 @@ bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Ei
 }
 
 void Ekf::fuse_imu(const ImuEntry& e) {
-  propagate_to(e.m.utime, e.a);
+  propagate_to(e.m.utime);
+  act_held_ = e.a;
   const bool gyro_ok = !mon(EstimatorSensor::kGyro).faulty();
   if (gyro_ok) gyro_held_ = e.m.angular_rate;
   const ProcessInput u = input(e.a);
@@ -325,7 +332,7 @@ void Ekf::fuse_imu(const ImuEntry& e) {
 }
 
 void Ekf::fuse_pressure(const PressureEntry& e) {
-  propagate_to(e.m.utime, e.a);
+  propagate_to(e.m.utime);
   const Monitor& pm = mon(EstimatorSensor::kPressure);
   if (pm.frozen || pm.stopped) return;
   MeasJacobian<1> H = MeasJacobian<1>::Zero();
@@ -337,7 +344,7 @@ void Ekf::fuse_pressure(const PressureEntry& e) {
 }
 
 void Ekf::fuse_gps(const GpsEntry& e) {
-  propagate_to(e.m.utime, e.a);
+  propagate_to(e.m.utime);
   const double acc = std::max(e.m.horizontal_accuracy, cfg_.gps_min_accuracy);
   MeasJacobian<2> H = MeasJacobian<2>::Zero();
   H(0, kIdxP) = 1.0;
@@ -387,14 +394,17 @@ void Ekf::process_events(std::int64_t t_fusion) {
     }
   }
   // Without IMU samples (stopped) the filter still moves on, in steps of at least max_step.
-  if (t_fusion - t_ > to_us(cfg_.max_step)) propagate_to(t_fusion, act_);
+  if (t_fusion - t_ > to_us(cfg_.max_step)) {
+    act_held_ = act_;
+    propagate_to(t_fusion);
+  }
 }
 
 void Ekf::publish(std::int64_t t_us) {
   // Output prediction: the delayed state brought to the tick over the buffered gyro samples
   // (nominal state only; the model's v_dot taken once).
   NavState xo = x_;
-  ProcessInput u = input(act_);
+  ProcessInput u = input(act_held_);
   const Eigen::Vector3d vd = process_.v_dot(x_, u);
   std::int64_t t = t_;
   const bool gyro_ok = u.gyro_ok;

@@ -93,7 +93,7 @@ class Ekf {
   void check_frozen(Monitor& m, const Eigen::Vector3d& v);
   void try_initialise();
   void process_events(std::int64_t t_fusion);
-  void propagate_to(std::int64_t t_us, const ActuatorSnapshot& a);
+  void propagate_to(std::int64_t t_us);
   void fuse_imu(const ImuEntry& e);
   void fuse_pressure(const PressureEntry& e);
   void fuse_gps(const GpsEntry& e);
@@ -123,7 +123,8 @@ class Ekf {
   Ring<GpsEntry, 16> gps_;
   std::array<Monitor, kSensors> monitors_{};
 
-  ActuatorSnapshot act_;
+  ActuatorSnapshot act_;       // newest measured
+  ActuatorSnapshot act_held_;  // as of the filter's time
   std::int64_t act_utime_ = 0;
   bool have_act_ = false;
   // For the initialisation: newest samples seen.
