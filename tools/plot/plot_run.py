@@ -14,11 +14,9 @@ Depth z is positive down (NED); the plots draw it downwards as the paper does.
 import os
 import sys
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from paper_figures import Track, plot_actuators, plot_orientation, plot_path, plot_position
 
 COLUMNS = ["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
            "rp1", "rp2", "rp3", "m_b", "delta_r"]
@@ -36,81 +34,6 @@ def load_run(path):
     return {name: data[:, i] for i, name in enumerate(COLUMNS)}
 
 
-def plot_orientation(run, out):
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7))
-    for ax, key, label in zip(axes, ["phi", "theta", "psi"],
-                              [r"roll $\phi$ [deg]", r"pitch $\theta$ [deg]", r"yaw $\psi$ [deg]"]):
-        # Yaw unwrapped so that a turn through +-180 deg reads as one curve.
-        values = np.unwrap(run[key]) if key == "psi" else run[key]
-        ax.plot(run["t"], np.degrees(values), lw=1.0)
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.4)
-    axes[-1].set_xlabel("t [s]")
-    fig.suptitle("Orientation (cf. paper Fig. 6)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-
-
-def plot_position(run, out):
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7))
-    for ax, key, label in zip(axes, ["x", "y", "z"], ["x north [m]", "y east [m]", "z depth [m]"]):
-        ax.plot(run["t"], run[key], lw=1.0)
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.4)
-    axes[2].invert_yaxis()
-    axes[-1].set_xlabel("t [s]")
-    fig.suptitle("Displacement in x, y and z (cf. paper Fig. 7)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-
-
-def plot_path(run, out):
-    fig = plt.figure(figsize=(14, 4.8))
-    ax3 = fig.add_subplot(1, 3, 1, projection="3d")
-    ax3.plot(run["x"], run["y"], run["z"], lw=1.0)
-    ax3.set_xlabel("x [m]")
-    ax3.set_ylabel("y [m]")
-    ax3.set_zlabel("z [m]")
-    ax3.invert_zaxis()
-    ax3.set_title("3-D path")
-    axz = fig.add_subplot(1, 3, 2)
-    axz.plot(run["x"], run["z"], lw=1.0)
-    axz.invert_yaxis()
-    axz.set_xlabel("x [m]")
-    axz.set_ylabel("z depth [m]")
-    axz.set_title("x-z")
-    axz.grid(True, alpha=0.4)
-    axy = fig.add_subplot(1, 3, 3)
-    axy.plot(run["y"], run["x"], lw=1.0)
-    axy.set_xlabel("y east [m]")
-    axy.set_ylabel("x north [m]")
-    axy.set_title("x-y (north up)")
-    axy.grid(True, alpha=0.4)
-    fig.suptitle("Position (cf. paper Fig. 8)")
-    fig.tight_layout(w_pad=4.0)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-
-
-def plot_actuators(run, out):
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 6))
-    axes[0].plot(run["t"], np.degrees(run["delta_r"]), lw=1.0)
-    axes[0].set_ylabel(r"rudder $\delta_r$ [deg]")
-    axes[1].plot(run["t"], run["rp1"], lw=1.0)
-    axes[1].set_ylabel(r"$r_{p1}$ [m]")
-    axes[2].plot(run["t"], run["m_b"], lw=1.0)
-    axes[2].set_ylabel(r"$m_b$ [kg]")
-    for ax in axes:
-        ax.grid(True, alpha=0.4)
-    axes[-1].set_xlabel("t [s]")
-    fig.suptitle("Actuator positions")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-
-
 def plot_run(csv_path, out_dir):
     """Writes the four PNG files; returns their paths."""
     run = load_run(csv_path)
@@ -119,7 +42,7 @@ def plot_run(csv_path, out_dir):
     for name, fn in [("orientation.png", plot_orientation), ("position.png", plot_position),
                      ("path.png", plot_path), ("actuators.png", plot_actuators)]:
         path = os.path.join(out_dir, name)
-        fn(run, path)
+        fn([Track("", run)], path)
         outputs.append(path)
     return outputs
 
