@@ -136,7 +136,8 @@ def test_rotated_run_folder_gives_every_figure(tmp_path):
 
     log = flight_log.FlightLog(str(run))
     assert [os.path.basename(p) for p in log.parts] == ["run.lcmlog", "run.1.lcmlog", "run.2.lcmlog"]
-    assert sum(len(m) for m in log.messages.values()) == len(events)
+    assert sum(log.counts.values()) == len(events)
+    assert sum(len(m) for m in log.messages.values()) == len(events)  # short run: nothing thinned
     truth_utimes = [m.utime for m in log.messages["GLIDER_TRUTH"]]
     assert truth_utimes == sorted(truth_utimes)
 
@@ -160,10 +161,30 @@ def test_log_cut_mid_event_still_plots(tmp_path):
         f.truncate(cut)
 
     log = flight_log.FlightLog(str(path))
-    assert sum(len(m) for m in log.messages.values()) == len(events) - 1
+    assert sum(log.counts.values()) == len(events) - 1
     _, written, _ = plot_log.plot_log(str(path), str(tmp_path))
     assert {pathlib.Path(p).name for p in written} == ALL_FIGURES
     assert_pngs(tmp_path, ALL_FIGURES)
+
+
+def test_long_run_is_thinned_evenly(tmp_path):
+    path = tmp_path / "long.lcmlog"
+    events = []
+    for k in range(1000):
+        p = pressure_t()
+        p.utime, p.depth = T0 + 20_000 * k, 0.01 * k
+        events.append((p.utime, "GLIDER_PRESSURE", p.encode()))
+    ev = supervisor_event_t()
+    ev.utime, ev.condition_name, ev.tripped = T0 + 1_000_000, "leak", True
+    events.insert(50, (ev.utime, "GLIDER_SUPERVISOR_EVENT", ev.encode()))
+    write_log(path, events)
+    log = flight_log.FlightLog(str(path), max_per_channel=100)
+    kept = [m.utime for m in log.messages["GLIDER_PRESSURE"]]
+    stride = log.stride["GLIDER_PRESSURE"]
+    assert 100 <= len(kept) < 200
+    assert kept[0] == T0 and set(np.diff(kept)) == {20_000 * stride}  # evenly spaced, from the first
+    assert len(log.messages["GLIDER_SUPERVISOR_EVENT"]) == 1  # events are never thinned
+    assert log.counts["GLIDER_PRESSURE"] == 1000
 
 
 def test_missing_channels_skip_their_figures(tmp_path):

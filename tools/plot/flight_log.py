@@ -5,6 +5,11 @@ parts are read in that order and each channel's messages are then ordered by the
 result does not depend on which way the rotation numbers its parts. A log cut short (SIGKILL, power
 cut) ends at its last whole event; a message that does not decode (wrong fingerprint, cut) is
 counted and left out, never trusted.
+
+Only the channels a plot draws are decoded (PLOTTED); the others are counted. A long run is thinned
+as it is read: a channel keeps every stride-th message, the stride doubling whenever it holds twice
+max_per_channel, so memory and time stay bounded (a 4-hour run at 50 Hz keeps about every 64th
+tick) and the kept samples stay evenly spaced. Events and fixes (SPARSE) are always kept whole.
 """
 import os
 import re
@@ -48,6 +53,12 @@ CHANNEL_TYPES = {
     "GLIDER_RUN_CONFIG": _msgs.run_config_t,
 }
 
+# What plot_log.py draws; the estimate comes from GLIDER_TICK_OUTPUTS only when GLIDER_ESTIMATE is absent.
+PLOTTED = {"GLIDER_TRUTH", "GLIDER_PRESSURE", "GLIDER_ACTUATORS", "GLIDER_ESTIMATE", "GLIDER_MISSION",
+           "GLIDER_SUPERVISOR_EVENT", "GLIDER_LOOP", "GLIDER_GPS", "GLIDER_TICK_OUTPUTS"}
+SPARSE = {"GLIDER_SUPERVISOR_EVENT", "GLIDER_GPS", "GLIDER_COMMAND_ACK", "GLIDER_RUN_CONFIG"}
+MAX_PER_CHANNEL = 10000
+
 _PART = re.compile(r"^(?P<stem>.*?)(?:\.(?P<index>\d+))?\.lcmlog$")
 
 
@@ -77,18 +88,39 @@ def sibling_parts(path):
             and os.path.abspath(p) != os.path.abspath(path)]
 
 
-class FlightLog:
-    """messages[channel]: decoded messages by utime; decode_errors[channel]: how many did not decode."""
+class _Thinned:
+    """Every stride-th message of a channel; the stride doubles when twice `limit` are held."""
 
-    def __init__(self, path):
+    def __init__(self, limit):
+        self.limit, self.stride, self.seen, self.items = limit, 1, 0, []
+
+    def wants_next(self):
+        take = self.seen % self.stride == 0
+        self.seen += 1
+        return take
+
+    def add(self, item):
+        self.items.append(item)
+        if self.limit and len(self.items) >= 2 * self.limit:
+            self.items = self.items[::2]  # kept indices were multiples of stride, now of 2 * stride
+            self.stride *= 2
+
+
+class FlightLog:
+    """messages[channel]: decoded messages by utime (thinned, see above); counts[channel]: events in
+    the log; stride[channel]: the thinning kept one in stride; decode_errors[channel]: did not decode."""
+
+    def __init__(self, path, channels=PLOTTED, max_per_channel=MAX_PER_CHANNEL):
         self.parts = log_parts(path)
-        self.messages = {}
+        self.counts = {}
         self.decode_errors = {}
-        self.other_channels = set()
+        self._wanted = set(channels)
+        self._max = max_per_channel
+        self._kept = {}
         for part in self.parts:
             self._read(part)
-        for msgs in self.messages.values():
-            msgs.sort(key=lambda m: m.utime)
+        self.messages = {c: sorted(k.items, key=lambda m: m.utime) for c, k in self._kept.items()}
+        self.stride = {c: k.stride for c, k in self._kept.items()}
         utimes = [msgs[0].utime for msgs in self.messages.values() if msgs]
         if not utimes:
             raise ValueError(f"{path}: no glider message in the log ({', '.join(self.parts)})")
@@ -101,16 +133,20 @@ class FlightLog:
             raise ValueError(f"{part}: cannot open as an LCM log: {e}") from e
         # The iterator ends at the last whole event, so a cut-off tail is left out by itself.
         for event in log:
-            kind = CHANNEL_TYPES.get(event.channel)
-            if kind is None:
-                self.other_channels.add(event.channel)
+            channel = event.channel
+            self.counts[channel] = self.counts.get(channel, 0) + 1
+            kind = CHANNEL_TYPES.get(channel)
+            if kind is None or channel not in self._wanted:
+                continue
+            kept = self._kept.get(channel)
+            if kept is None:
+                kept = self._kept[channel] = _Thinned(0 if channel in SPARSE else self._max)
+            if not kept.wants_next():
                 continue
             try:
-                msg = kind.decode(event.data)
+                kept.add(kind.decode(event.data))
             except Exception:  # any undecodable message is counted and dropped, whatever the cause
-                self.decode_errors[event.channel] = self.decode_errors.get(event.channel, 0) + 1
-                continue
-            self.messages.setdefault(event.channel, []).append(msg)
+                self.decode_errors[channel] = self.decode_errors.get(channel, 0) + 1
         log.close()
 
     def has(self, channel):
@@ -125,8 +161,13 @@ class FlightLog:
         return np.array([getattr(m, name) for m in self.messages.get(channel, [])], dtype=float)
 
     def summary(self):
-        counts = ", ".join(f"{c} {len(m)}" for c, m in sorted(self.messages.items()))
-        text = f"{len(self.parts)} part(s); messages: {counts}"
+        def one(c):
+            n = self.counts[c]
+            if c not in self.messages:
+                return f"{c} {n}" + ("" if c in CHANNEL_TYPES else " (unknown channel)")
+            stride = self.stride.get(c, 1)
+            return f"{c} {n}" + (f" (plotted 1 in {stride})" if stride > 1 else "")
+        text = f"{len(self.parts)} part(s); events: " + ", ".join(one(c) for c in sorted(self.counts))
         if self.decode_errors:
             text += "; not decoded: " + ", ".join(f"{c} {n}" for c, n in sorted(self.decode_errors.items()))
         return text
