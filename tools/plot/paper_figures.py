@@ -43,12 +43,15 @@ def _draw(ax, tracks, xkey, ykey, transform=None):
     return n
 
 
+MAX_EVENT_LABELS = 40  # beyond this (a flapping condition) the lines alone are drawn
+
+
 def mark_events(axes, events):
     """Supervisor events as vertical lines on each axis, the names on the first."""
     for i, ax in enumerate(axes):
         for ev in events:
             ax.axvline(ev.t, color=ev.color, lw=0.8, ls="--", alpha=0.8)
-            if i == 0:
+            if i == 0 and len(events) <= MAX_EVENT_LABELS:
                 ax.annotate(ev.label, (ev.t, 1.0), xycoords=("data", "axes fraction"),
                             rotation=90, va="top", ha="right", fontsize=7, color=ev.color)
 
