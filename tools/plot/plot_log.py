@@ -183,17 +183,18 @@ def plot_mission(log, events, out):
     save(fig, out)
 
 
-def plot_loop(log, out):
+def plot_loop(log, events, out):
     c = "GLIDER_LOOP"
     t = log.t(c)
-    ms = lambda name: 1e3 * log.field(c, name)  # noqa: E731
-    data = [Track("max", {"t": t, "late": ms("lateness_max"), "compute": ms("compute_max"),
-                          "overruns": log.field(c, "overruns")}, {"color": "C3"}),
-            Track("mean", {"t": t, "late": ms("lateness_mean"), "compute": ms("compute_mean")}, {"color": "C0"})]
+    us = lambda name: 1e6 * log.field(c, name)  # noqa: E731
+    data = [Track("max", {"t": t, "late": us("lateness_max"), "compute": us("compute_max")}, {"color": "C3"}),
+            Track("mean", {"t": t, "late": us("lateness_mean"), "compute": us("compute_mean")}, {"color": "C0"}),
+            Track("", {"t": t, "overruns": log.field(c, "overruns")}, {"color": "C3"})]
     period_ms = 1e3 * log.field(c, "period")
-    time_panels(data, [("late", "wake-up lateness [ms]", None), ("compute", "tick compute [ms]", None),
+    time_panels(data, [("late", "wake-up lateness [us]", None), ("compute", "tick compute [us]", None),
                        ("overruns", "overruns since start", None)],
-                out, f"Loop timing (period {np.median(period_ms):.1f} ms, per 1 s window)", figsize=(8, 6.5))
+                out, f"Loop timing (period {np.median(period_ms):.1f} ms, per 1 s window)", events,
+                figsize=(8, 6.5))
 
 
 def plot_log(path, out_dir, cov_index=None):
@@ -226,7 +227,7 @@ def plot_log(path, out_dir, cov_index=None):
          lambda p: plot_estimate_error(est, truth, cov_index, p))
     emit("mission.png", log.has("GLIDER_MISSION") or events, "no GLIDER_MISSION or GLIDER_SUPERVISOR_EVENT",
          lambda p: plot_mission(log, events, p))
-    emit("loop.png", log.has("GLIDER_LOOP"), "no GLIDER_LOOP", lambda p: plot_loop(log, p))
+    emit("loop.png", log.has("GLIDER_LOOP"), "no GLIDER_LOOP", lambda p: plot_loop(log, events, p))
     return log, written, skipped
 
 
