@@ -13,8 +13,10 @@ Writes into OUT_DIR (default: the run's folder) each figure whose channels the l
   loop.png            wake-up lateness, tick compute time, overruns
 Supervisor events are drawn as dashed vertical lines on the time plots (red: abort, orange:
 tripped, green: cleared). Figures whose channels are missing are skipped with a note on stderr.
---cov-index says where position, attitude (phi theta psi) and body velocity sit in the estimate's
-covariance diagonal (default: the order of estimate_t's fields).
+--cov-index says where position, attitude and body velocity sit in the estimate's covariance
+diagonal (default: the EKF's error state, estimator/nav_state.h: kIdxP 0, kIdxTh 3, kIdxV 6). The
+attitude bounds are those of the body-axis attitude error, which the Euler-angle errors follow
+closely only near level flight (yaw at a steep pitch less so).
 """
 import argparse
 import os
