@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
+
+#include "firmware/app/realtime.h"
 
 namespace glider::firmware {
 
@@ -29,6 +32,10 @@ void SensorIo::stop() {
 }
 
 void SensorIo::thread_main() {
+  if (config_.realtime_priority > 0) {
+    std::string warning;
+    realtime_.store(set_thread_fifo(config_.realtime_priority, warning), std::memory_order_release);
+  }
   while (!stop_requested_.load(std::memory_order_acquire)) step(config_.idle_sleep_max_us);
 }
 

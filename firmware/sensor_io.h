@@ -99,6 +99,7 @@ struct SensorIoConfig {
   std::uint32_t frozen_after_repeats = 5;         // identical raw samples in a row
   drivers::DepthConfig depth;
   std::int64_t idle_sleep_max_us = 1000;          // bounds how long stop() waits
+  int realtime_priority = 0;  // SCHED_FIFO for the I/O thread (0: do not ask; refused: runs normal)
 };
 
 struct SensorIoCounters {
@@ -148,6 +149,8 @@ class SensorIo {
   void start();
   void stop();
   bool running() const { return running_.load(std::memory_order_acquire); }
+  // Whether the I/O thread got SCHED_FIFO (valid once started).
+  bool realtime() const { return realtime_.load(std::memory_order_acquire); }
 
   // Lockstep: runs the same scheduler on the caller's thread until clock.now_us() >= t_end_us
   // (a transaction in progress may carry time a little past it).
@@ -174,6 +177,7 @@ class SensorIo {
   bool started_schedule_ = false;
   bool last_was_imu_ = false;
   std::atomic<bool> running_{false};
+  std::atomic<bool> realtime_{false};
   std::atomic<bool> stop_requested_{false};
   std::thread thread_;
 };

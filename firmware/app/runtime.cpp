@@ -180,6 +180,9 @@ void Runtime::tick(std::int64_t now_us, double lateness_s) {
   r.battery_current = io_->power().reading().battery_current;
   r.timing.lateness = lateness_s;
   r.timing.compute = static_cast<double>(monotonic_us() - t_begin) * 1e-6;
+  lateness_->add(lateness_s);
+  compute_->add(r.timing.compute);
+  core_compute_->add(r.timing.core);
   r.timing.overruns = overruns_;
   r.timing.overruns_in_row = overruns_in_row_;
   r.timing.realtime = realtime_;
@@ -287,12 +290,31 @@ int Runtime::run() {
   if (options_.progress && tty) std::fprintf(stderr, "\n");
   end();
   if (world_ && !options_.quiet) std::printf("%s", summary_.report().c_str());
+  if (!options_.quiet) std::printf("%s", timing_report().c_str());
   const FlightLogStats ls = telemetry_->log_stats();
   if (config_.log.enabled && !options_.quiet)
     std::printf("  flight log          %s (%lld files, %.1f MB, %lld records dropped)\n",
                 config_.log.folder.c_str(), static_cast<long long>(ls.files), static_cast<double>(ls.bytes) / 1e6,
                 static_cast<long long>(ls.dropped));
   return 0;
+}
+
+std::string Runtime::timing_report() const {
+  char buf[400];
+  if (options_.lockstep) {
+    std::snprintf(buf, sizeof buf, "  loop (lockstep)     %lld ticks; tick compute p50 %.0f us, p99.9 %.0f us (core %.0f / %.0f us)\n",
+                  static_cast<long long>(tick_), compute_->quantile(0.5) * 1e6, compute_->quantile(0.999) * 1e6,
+                  core_compute_->quantile(0.5) * 1e6, core_compute_->quantile(0.999) * 1e6);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "  loop (%s)  %lld ticks, %lld overruns; wake-up lateness p50 %.0f us, p99 %.0f us, max %.0f us;"
+                  " tick compute p50 %.0f us, p99.9 %.0f us (core %.0f / %.0f us)\n",
+                  realtime_ ? "SCHED_FIFO" : "normal prio", static_cast<long long>(tick_),
+                  static_cast<long long>(overruns_), lateness_->quantile(0.5) * 1e6, lateness_->quantile(0.99) * 1e6,
+                  lateness_->max() * 1e6, compute_->quantile(0.5) * 1e6, compute_->quantile(0.999) * 1e6,
+                  core_compute_->quantile(0.5) * 1e6, core_compute_->quantile(0.999) * 1e6);
+  }
+  return buf;
 }
 
 void Runtime::end() {

@@ -11,6 +11,7 @@
 
 #include "drivers/clock.h"
 #include "firmware/app/hil_summary.h"
+#include "firmware/app/latency_histogram.h"
 #include "firmware/app/watchdog.h"
 #include "firmware/config/runtime_config.h"
 #include "firmware/core/tick_core.h"
@@ -58,6 +59,14 @@ class Runtime {
   HilWorld* world() { return world_.get(); }
   Telemetry& telemetry() { return *telemetry_; }
   std::int64_t ticks() const { return tick_; }
+  // Real time: wake-up lateness against the absolute deadline, the tick's compute time (HIL:
+  // with the plant) and the core's alone, over the whole run.
+  const LatencyHistogram& lateness() const { return *lateness_; }
+  const LatencyHistogram& compute() const { return *compute_; }
+  const LatencyHistogram& core_compute() const { return *core_compute_; }
+  std::int64_t overruns() const { return overruns_; }
+  bool realtime_scheduling() const { return realtime_; }
+  std::string timing_report() const;
 
  private:
   void tick(std::int64_t now_us, double lateness_s);
@@ -79,6 +88,9 @@ class Runtime {
   std::unique_ptr<Telemetry> telemetry_;
   std::unique_ptr<LoopWatchdog> watchdog_;
   HilSummary summary_;
+  std::unique_ptr<LatencyHistogram> lateness_ = std::make_unique<LatencyHistogram>();
+  std::unique_ptr<LatencyHistogram> compute_ = std::make_unique<LatencyHistogram>();
+  std::unique_ptr<LatencyHistogram> core_compute_ = std::make_unique<LatencyHistogram>();
   TickRecord record_;
   std::int64_t period_us_ = 20000;
   std::int64_t start_us_ = 0;

@@ -26,6 +26,7 @@ SensorIoConfig io_config(const RuntimeConfig& c) {
       static_cast<std::int64_t>(std::llround(c.sensors.pressure_stale_after_s * 1e6));
   s.depth.water_density = c.sensors.water_density;
   s.depth.surface_pressure_pa = c.sensors.surface_pressure;
+  s.realtime_priority = static_cast<int>(c.loop.io_realtime_priority);
   return s;
 }
 
