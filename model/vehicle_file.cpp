@@ -151,7 +151,7 @@ class Section {
 
   static double number(const YAML::Node& n, const std::string& kp) {
     double x = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, x) || !std::isfinite(x))
+    if (!strict::plain_number(n, x))
       throw VehicleFileError(kp, at(strict::line_of(n), "must be a finite number" +
                                                         (n.IsScalar() ? ", got '" + n.Scalar() + "'" : std::string())));
     return x;

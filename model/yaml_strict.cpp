@@ -69,6 +69,14 @@ YAML::Node load(const std::string& text) {
   return root;
 }
 
+bool plain_number(const YAML::Node& node, double& value) {
+  if (!node.IsScalar() || node.Tag() != "?") return false;
+  double v = 0.0;
+  if (!YAML::convert<double>::decode(node, v) || !std::isfinite(v)) return false;
+  value = v;
+  return true;
+}
+
 std::string out_of_range(double value, double lo, double hi, const std::string& unit, bool lo_open) {
   char buf[200];
   std::snprintf(buf, sizeof buf, "value %.9g %s is out of range %c%.9g, %.9g] %s", value, unit.c_str(),

@@ -44,6 +44,10 @@ int line_of(const YAML::Node& node);
 // scalar. Throws KeyError (key "<file>" for malformed YAML).
 YAML::Node load(const std::string& text);
 
+// A number as the files write one: a plain (untagged, unquoted) scalar that converts whole to a
+// finite double. A quoted '3' or a `!!str 3` is a string, not the number 3.
+bool plain_number(const YAML::Node& node, double& value);
+
 // "value 12.5 m is out of range [0, 10] m" ("(0, 10]" with lo_open).
 std::string out_of_range(double value, double lo, double hi, const std::string& unit, bool lo_open = false);
 

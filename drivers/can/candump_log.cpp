@@ -85,14 +85,15 @@ bool parse_candump_line(std::string_view line, CandumpRecord& out, std::string* 
   const std::size_t dot = stamp.find('.');
   if (dot == std::string_view::npos || dot == 0 || stamp.size() - dot - 1 != 6)
     return fail(error, "timestamp is not seconds.microseconds (6 decimals)");
-  // Seconds such that sec * 1e6 + 999999 fits the int64 microsecond timestamp; more is refused
-  // (it overflowed before: signed overflow, a made-up time).
-  constexpr std::int64_t kMaxSec = (std::numeric_limits<std::int64_t>::max() - 999999) / 1000000;
+  // The time must fit the int64 microsecond timestamp; one that does not is refused (it
+  // overflowed before: signed overflow, a made-up time).
+  constexpr std::int64_t kMaxUs = std::numeric_limits<std::int64_t>::max();
+  constexpr std::int64_t kMaxSec = kMaxUs / 1000000;
   std::int64_t sec = 0;
   for (std::size_t i = 0; i < dot; ++i) {
     if (stamp[i] < '0' || stamp[i] > '9') return fail(error, "timestamp has a non-digit");
     if (sec > (kMaxSec - (stamp[i] - '0')) / 10)
-      return fail(error, "timestamp does not fit the 64-bit microsecond time (seconds > 9223372036854)");
+      return fail(error, "timestamp does not fit the 64-bit microsecond time");
     sec = sec * 10 + (stamp[i] - '0');
   }
   std::int64_t usec = 0;
@@ -100,6 +101,7 @@ bool parse_candump_line(std::string_view line, CandumpRecord& out, std::string* 
     if (stamp[i] < '0' || stamp[i] > '9') return fail(error, "timestamp has a non-digit");
     usec = usec * 10 + (stamp[i] - '0');
   }
+  if (sec > (kMaxUs - usec) / 1000000) return fail(error, "timestamp does not fit the 64-bit microsecond time");
   std::string_view rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return fail(error, "no space after the timestamp");
   rest.remove_prefix(1);

@@ -86,6 +86,12 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
           throw std::runtime_error(source + ":" + std::to_string(line_no) + ": column '" +
                                    header[j] + "' is not a number: '" + f + "'");
         }
+        // Empty and "nan" mean missing (dropped and counted later); infinity or an overflow
+        // ("1e309") is no measurement and no gap either.
+        if (!std::isfinite(v)) {
+          throw std::runtime_error(source + ":" + std::to_string(line_no) + ": column '" +
+                                   header[j] + "' is not finite: '" + f + "'");
+        }
       }
       table.columns[header[j]].push_back(v);
     }
@@ -128,6 +134,7 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
       s.density_kgm3.size() != n || s.speed_mps.size() != n || (!s.line.empty() && s.line.size() != n)) {
     throw std::runtime_error("flight log: columns of unequal length");
   }
+  const std::string prefix = s.source.empty() ? "flight log: " : "flight log " + s.source + ": ";
   const auto where = [&](std::size_t i) {
     return s.line.empty() ? "sample " + std::to_string(i) : "line " + std::to_string(s.line[i]);
   };
@@ -139,11 +146,12 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
   // A finite value outside [lo, hi] refuses the log: the column is in another unit.
   const auto check = [&](std::size_t i, double v, double lo, double hi, const char* column, const char* hint) {
     if (std::isfinite(v) && !(v >= lo && v <= hi)) {
-      throw std::runtime_error("flight log: " + where(i) + ": column " + column + ": value " + fmt(v) +
+      throw std::runtime_error(prefix + where(i) + ": column " + column + ": value " + fmt(v) +
                                " is out of range [" + fmt(lo) + ", " + fmt(hi) + "] (" + hint + "); refused");
     }
   };
   FlightSeries out;
+  out.source = s.source;
   double max_p = 0.0;
   std::size_t last = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -161,7 +169,7 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
     if (!out.time_s.empty()) {
       const double prev = out.time_s.back();
       if (s.time_s[i] < prev) {
-        throw std::runtime_error("flight log: " + where(i) + ": time " + fmt(s.time_s[i]) + " s goes back from " +
+        throw std::runtime_error(prefix + where(i) + ": time " + fmt(s.time_s[i]) + " s goes back from " +
                                  fmt(prev) + " s at " + where(last) + "; refused (sort the log or fix its clock)");
       }
       if (s.time_s[i] == prev) {
@@ -169,7 +177,7 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
         continue;
       }
       if (s.time_s[i] - prev > r.max_time_gap_s) {
-        throw std::runtime_error("flight log: " + where(i) + ": time " + fmt(s.time_s[i]) + " s is " +
+        throw std::runtime_error(prefix + where(i) + ": time " + fmt(s.time_s[i]) + " s is " +
                                  fmt(s.time_s[i] - prev) + " s after the previous sample (" + where(last) +
                                  "), more than " + fmt(r.max_time_gap_s) + " s; refused (a bad timestamp?)");
       }
@@ -185,12 +193,12 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
     max_p = std::max(max_p, s.pressure_pa[i]);
   }
   if (out.size() < min_rows) {
-    throw std::runtime_error("flight log: only " + std::to_string(out.size()) +
+    throw std::runtime_error(prefix + "only " + std::to_string(out.size()) +
                              " complete rows (time, pressure, pitch, ballast, density), need " +
                              std::to_string(min_rows));
   }
   if (max_p < 3.0e4) {
-    throw std::runtime_error("flight log: no dives (pressure never exceeds 3 dbar, max " +
+    throw std::runtime_error(prefix + "no dives (pressure never exceeds 3 dbar, max " +
                              std::to_string(max_p / 1e4) + " dbar)");
   }
   return out;

@@ -23,8 +23,9 @@ namespace glider::model::identification {
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline constexpr double kGravity = 9.81;  // m/s^2, as in the Slocum / Seaglider flight models
 
-// A CSV table by column name; empty fields become NaN. Throws std::runtime_error naming the line
-// and column on a non-numeric field, a ragged row or an empty table.
+// A CSV table by column name; empty fields (and "nan") become NaN, missing data. Throws
+// std::runtime_error naming the line and column on a non-numeric or infinite field, a ragged row
+// or an empty table.
 struct CsvTable {
   std::vector<std::string> names;
   std::map<std::string, std::vector<double>> columns;
@@ -42,6 +43,7 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
 struct FlightSeries {
   std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps;
   std::vector<int> line;  // optional: source line of each sample (CsvTable::lines), for messages
+  std::string source;     // optional: the file, for messages
   // What clean_series dropped, for the caller's summary (a log is never shortened silently).
   std::size_t dropped_incomplete = 0;      // a NaN in time, pressure, pitch, ballast or density
   std::size_t dropped_repeated_time = 0;   // the same time as the sample before

@@ -2,6 +2,7 @@
 // long line and parsed its tail as a second frame), a timestamp that does not fit the int64
 // microsecond time is refused (it overflowed), the EFF/RTR flag bits of an identifier are refused
 // rather than dropped, only regular files are read, and the writer reports a full disk.
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -48,9 +49,10 @@ TEST(CandumpStrict, TimestampThatDoesNotFitIsRefused) {
   EXPECT_FALSE(parse_candump_line("(99999999999999999999.000000) can0 123#00", r, &why));
   EXPECT_NE(why.find("does not fit"), std::string::npos) << why;
   EXPECT_FALSE(parse_candump_line("(9223372036855.000000) can0 123#00", r, &why));
+  EXPECT_FALSE(parse_candump_line("(9223372036854.775808) can0 123#00", r, &why));
   // The largest that fits.
-  ASSERT_TRUE(parse_candump_line("(9223372036853.999999) can0 123#00", r, &why)) << why;
-  EXPECT_EQ(r.frame.timestamp_us, 9223372036853999999LL);
+  ASSERT_TRUE(parse_candump_line("(9223372036854.775807) can0 123#00", r, &why)) << why;
+  EXPECT_EQ(r.frame.timestamp_us, INT64_MAX);
 }
 
 TEST(CandumpStrict, IdentifierFlagBitsAreRefusedNotDropped) {

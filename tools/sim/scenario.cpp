@@ -95,7 +95,7 @@ class Section {
   static double as_number(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar()) throw ScenarioError(path, at(strict::line_of(n), "must be a number"));
     double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+    if (!strict::plain_number(n, v))
       throw ScenarioError(path, at(strict::line_of(n), "must be a finite number, got '" + n.Scalar() + "'"));
     return v;
   }
