@@ -36,6 +36,7 @@ class Section {
     return n;
   }
 
+  int line() const { return strict::line_of(node_); }
   static std::string at(int line, const std::string& problem) {
     return line > 0 ? "line " + std::to_string(line) + ": " + problem : problem;
   }
@@ -138,21 +139,23 @@ CommandSchedule parse_schedule(Section s, double scale, Range level, double step
   level.lo /= scale;
   level.hi /= scale;
   const int kinds = int(s.has("constant")) + int(s.has("segments")) + int(s.has("square"));
-  require(kinds == 1, s.key_path("constant|segments|square"), "give exactly one of constant, segments, square");
+  require(kinds == 1, s.key_path("constant|segments|square"),
+          Section::at(s.line(), "give exactly one of constant, segments, square"));
   CommandSchedule out;
   if (s.has("constant")) {
     out = CommandSchedule::constant(s.number_in("constant", level.lo, level.hi, level.unit) * scale);
   } else if (s.has("segments")) {
     const YAML::Node list = s.take("segments");
     const std::string path = s.key_path("segments");
-    require(list.IsSequence() && list.size() > 0, path, "must be a non-empty list of {t, value}");
+    require(list.IsSequence() && list.size() > 0, path,
+            Section::at(strict::line_of(list), "must be a non-empty list of {t, value}"));
     std::vector<Segment> segs;
     for (std::size_t i = 0; i < list.size(); ++i) {
       Section item(list[i], path + "[" + std::to_string(i) + "]");
       Segment seg{item.number_in("t", 0.0, kMaxCommandTime, "s"),
                   item.number_in("value", level.lo, level.hi, level.unit) * scale};
       item.finish();
-      require(segs.empty() || seg.t > segs.back().t, item.key_path("t"),
+      item.check(segs.empty() || seg.t > segs.back().t, "t",
               "segment times must increase strictly");
       segs.push_back(seg);
     }
@@ -208,7 +211,7 @@ std::vector<std::vector<double>> parse_rows(const YAML::Node& list, const std::s
 }
 
 void parse_environment(Section e, model::Environment& env) {
-  require(!(e.has("density") && e.has("density_profile")), e.key_path("density"),
+  e.check(!(e.has("density") && e.has("density_profile")), "density",
           "give density or density_profile, not both");
   if (e.has("density")) {
     const double rho = e.number_in("density", kMinDensity, kMaxDensity, "kg/m^3");
@@ -221,7 +224,7 @@ void parse_environment(Section e, model::Environment& env) {
       samples.push_back({r[0], r[1]});
     env.set_density_profile(samples);
   }
-  require(!(e.has("current_ned") && e.has("current_profile")), e.key_path("current_ned"),
+  e.check(!(e.has("current_ned") && e.has("current_profile")), "current_ned",
           "give current_ned or current_profile, not both");
   const Eigen::Vector3d vmax = Eigen::Vector3d::Constant(kMaxSpeed);
   if (e.has("current_ned")) env.set_current(e.vector3_in("current_ned", -vmax, vmax, "m/s"));
@@ -257,7 +260,7 @@ void parse_initial(Section s, Scenario& sc) {
   // Actuator positions: plausibility here, the vehicle's own limits in make_plant.
   if (s.has("r_p1")) sc.initial_r_p1 = s.number_in("r_p1", -kMaxCommandRp1, kMaxCommandRp1, "m");
   if (s.has("m_b")) sc.initial_m_b = s.number_in("m_b", -kMaxCommandMb, kMaxCommandMb, "kg");
-  require(!(s.has("delta_r") && s.has("delta_r_deg")), s.key_path("delta_r"), "give delta_r or delta_r_deg, not both");
+  s.check(!(s.has("delta_r") && s.has("delta_r_deg")), "delta_r", "give delta_r or delta_r_deg, not both");
   if (s.has("delta_r")) sc.initial_delta_r = s.number_in("delta_r", -kMaxCommandRudder, kMaxCommandRudder, "rad");
   if (s.has("delta_r_deg")) sc.initial_delta_r = s.number_in("delta_r_deg", -180.0, 180.0, "deg") * kDegToRad;
   s.finish();
@@ -268,7 +271,7 @@ void parse_commands(Section c, Scenario& sc) {
       rud{-kMaxCommandRudder, kMaxCommandRudder, "rad"};
   if (c.has("r_p1")) sc.r_p1 = parse_schedule(c.sub("r_p1"), 1.0, rp1, sc.step);
   if (c.has("m_b")) sc.m_b = parse_schedule(c.sub("m_b"), 1.0, mb, sc.step);
-  require(!(c.has("delta_r") && c.has("delta_r_deg")), c.key_path("delta_r"), "give delta_r or delta_r_deg, not both");
+  c.check(!(c.has("delta_r") && c.has("delta_r_deg")), "delta_r", "give delta_r or delta_r_deg, not both");
   if (c.has("delta_r")) sc.delta_r = parse_schedule(c.sub("delta_r"), 1.0, rud, sc.step);
   if (c.has("delta_r_deg")) sc.delta_r = parse_schedule(c.sub("delta_r_deg"), kDegToRad, {rud.lo, rud.hi, "deg"}, sc.step);
   c.finish();
