@@ -26,6 +26,7 @@ const std::vector<ParamInfo>& param_table() {
       {"pitch_scale", &FlightParams::pitch_scale, 0.01, 0.5, 1.5},
       {"pitch_offset", &FlightParams::pitch_offset, 0.005, -0.15, 0.15},
       {"V_air", &FlightParams::V_air, 1e-5, 0.0, 1e-3},
+      {"alpha_T", &FlightParams::alpha_T, 1e-5, -1e-3, 1e-3},
   };
   return t;
 }

@@ -118,8 +118,9 @@ std::vector<double> interpolate_finite(const std::vector<double>& t, const std::
 FlightSeries clean_series(FlightSeries s, std::size_t min_rows) {
   const std::size_t n = s.time_s.size();
   if (s.speed_mps.empty()) s.speed_mps.assign(n, kNaN);
+  if (s.temperature_degc.empty()) s.temperature_degc.assign(n, kNaN);
   if (s.pressure_pa.size() != n || s.pitch_rad.size() != n || s.ballast_m3.size() != n ||
-      s.density_kgm3.size() != n || s.speed_mps.size() != n) {
+      s.density_kgm3.size() != n || s.speed_mps.size() != n || s.temperature_degc.size() != n) {
     throw std::runtime_error("flight log: columns of unequal length");
   }
   FlightSeries out;
@@ -137,6 +138,7 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows) {
     out.ballast_m3.push_back(s.ballast_m3[i]);
     out.density_kgm3.push_back(s.density_kgm3[i]);
     out.speed_mps.push_back(s.speed_mps[i]);
+    out.temperature_degc.push_back(s.temperature_degc[i]);
     max_p = std::max(max_p, s.pressure_pa[i]);
   }
   if (out.size() < min_rows) {

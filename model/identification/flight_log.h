@@ -11,6 +11,7 @@
 //   ballast_m3      m^3 of buoyancy-engine volume, > 0 more buoyant (Slocum ballast_cc * 1e-6)
 //   density_kgm3    kg/m^3, in-situ
 //   speed_mps       m/s speed through water from an independent sensor (DVL), NaN where none
+//   temperature_degc deg C water temperature (the hull's thermal expansion), NaN where none
 #include <istream>
 #include <limits>
 #include <map>
@@ -38,7 +39,7 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
                    const std::vector<std::string>& text_columns = {});
 
 struct FlightSeries {
-  std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps;
+  std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps, temperature_degc;
   std::size_t size() const { return time_s.size(); }
 };
 

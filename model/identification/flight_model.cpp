@@ -59,10 +59,12 @@ double angle_of_attack(const FlightParams& p, double theta) {
   return theta >= 0.0 ? a : -a;
 }
 
-double net_buoyancy(const FlightParams& p, double pressure_pa, double rho, double ballast_m3) {
+double net_buoyancy(const FlightParams& p, double pressure_pa, double rho, double ballast_m3,
+                    double temperature_degc) {
   constexpr double kAtmosphere = 101325.0;  // Pa
   const double air = p.V_air * kAtmosphere / (kAtmosphere + std::max(pressure_pa, 0.0));
-  return kGravity * (rho * (p.V_g * (1.0 - p.epsilon * pressure_pa) + ballast_m3 + air) - p.mass);
+  const double thermal = std::isfinite(temperature_degc) ? p.alpha_T * (temperature_degc - p.T_ref) : 0.0;
+  return kGravity * (rho * (p.V_g * (1.0 - p.epsilon * pressure_pa + thermal) + ballast_m3 + air) - p.mass);
 }
 
 SteadyGlide steady_glide(const FlightParams& p, double theta, double net_buoyancy_n, double rho) {
@@ -122,7 +124,8 @@ FlightPrediction predict(const FlightParams& p, const FlightSeries& s, FlightMod
   for (std::size_t i = 0; i < n; ++i) {
     in[i].theta = p.pitch_scale * s.pitch_rad[i] + p.pitch_offset;
     in[i].rho = s.density_kgm3[i];
-    in[i].fb = net_buoyancy(p, s.pressure_pa[i], in[i].rho, s.ballast_m3[i]);
+    in[i].fb = net_buoyancy(p, s.pressure_pa[i], in[i].rho, s.ballast_m3[i],
+                            s.temperature_degc.empty() ? kNaN : s.temperature_degc[i]);
   }
   if (kind == FlightModelKind::kSteady) {
     for (std::size_t i = 0; i < n; ++i) {

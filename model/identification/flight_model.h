@@ -4,7 +4,8 @@
 // same force balance with the glider's (added) inertia integrated in time (M19's dynamic model).
 //
 // Forces (M19 section 2), per sample:
-//   net buoyancy  F_B = g ( rho (V_g (1 - epsilon P) + dV_b + V_air P_atm / (P_atm + P)) - m )  (> 0 up)
+//   net buoyancy  F_B = g ( rho (V_g (1 - epsilon P + alpha_T (T - T_ref)) + dV_b + V_air P_atm / (P_atm + P)) - m )
+//                 (> 0 up; the thermal term as the Seaglider basestation's therm_expan, 0 where T is not logged)
 //   lift          L   = 1/2 rho S U^2 (a_w + a_h) alpha
 //   drag          D   = 1/2 rho S U^2 (C_D0 + C_D1 alpha^2),  C_D1 = a_w^2 / (pi e AR) + C_D1_hull
 //   wing lift slope (Whicker & Fehlner, as used by M19): a_w = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 Omega) + 4))
@@ -33,6 +34,9 @@ struct FlightParams {
   double pitch_offset = 0.0; // rad
   double V_air = 0.0;        // m^3 free air trapped outside the pressure hull (fairings, wet tail
                              // cone), at the surface; it compresses isothermally: V_air P_atm/(P_atm + P)
+  double alpha_T = 0.0;      // 1/K volumetric thermal expansion of the hull (aluminium: 7e-5; the
+                             // Seaglider basestation's therm_expan 7.05e-5); 0: not modelled
+  double T_ref = 10.0;       // deg C temperature at which the volume is V_g (fixed)
   // Fixed (vehicle description).
   double mass = 70.0;        // kg vehicle mass (scale weight)
   double S = 0.1;            // m^2 reference (wing) area
@@ -62,8 +66,10 @@ struct SteadyGlide {
 // Newton on [0, 0.35] rad in |alpha|. Returns NaN when no root exists (|theta| too small).
 double angle_of_attack(const FlightParams& p, double theta);
 
-// Net buoyancy force (N, > 0 up) at gauge pressure P (Pa), density rho, engine volume dV_b (m^3).
-double net_buoyancy(const FlightParams& p, double pressure_pa, double rho, double ballast_m3);
+// Net buoyancy force (N, > 0 up) at gauge pressure P (Pa), density rho, engine volume dV_b (m^3) and
+// water temperature (deg C; NaN: no thermal term).
+double net_buoyancy(const FlightParams& p, double pressure_pa, double rho, double ballast_m3,
+                    double temperature_degc = kNaN);
 
 SteadyGlide steady_glide(const FlightParams& p, double theta, double net_buoyancy_n, double rho);
 

@@ -2,6 +2,7 @@
 // recovery of known parameters from a synthetic log, a regression on real Slocum data (comet,
 // Merckelbach et al. 2019's dataset III) against physical bounds, and refusal of bad input.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -34,7 +35,10 @@ void force_sum(const mi::FlightParams& p, const mi::SteadyGlide& g, double theta
 
 // A synthetic yo log: pitch and ballast switch with the pump's and battery's finite rates at the
 // turning depths, the density has a pycnocline; depth is integrated from the dynamic model's w.
-mi::FlightSeries synthetic_log(const mi::FlightParams& truth, double pressure_noise_pa, unsigned seed) {
+// With `thermocline` the water cools from 16 to 5 deg C across 20 m (as on comet) and the log carries
+// the temperature; the truth's alpha_T then acts.
+mi::FlightSeries synthetic_log(const mi::FlightParams& truth, double pressure_noise_pa, unsigned seed,
+                               bool thermocline = false) {
   mi::FlightSeries s;
   const double dt = 1.0, rho_top = 1005.0, rho_bottom = 1008.0;
   double z = 0.6, ballast = -200e-6, pitch = -0.45;
@@ -50,6 +54,8 @@ mi::FlightSeries synthetic_log(const mi::FlightParams& truth, double pressure_no
     ballast += std::clamp(b_target - ballast, -42e-6 * dt, 42e-6 * dt);  // 42 cc/s pump
     pitch += std::clamp(th_target - pitch, -0.05 * dt, 0.05 * dt);
     const double rho = rho_top + (rho_bottom - rho_top) / (1.0 + std::exp(-(z - 20.0) / 3.0));
+    const double temp = thermocline ? 16.0 - 11.0 / (1.0 + std::exp(-(z - 20.0) / 4.0)) : mi::kNaN;
+    if (thermocline) s.temperature_degc.push_back(temp);
     s.time_s.push_back(t);
     s.pressure_pa.push_back(z * rho * mi::kGravity + noise(rng));
     s.pitch_rad.push_back(pitch);
@@ -60,7 +66,7 @@ mi::FlightSeries synthetic_log(const mi::FlightParams& truth, double pressure_no
     // glide relaxes with a time constant ~ m (1 + k) U / (2 D) ~ 10 s, so 50 ms steps are fine.
     for (int sub = 0; sub < 20; ++sub) {
       const double h = dt / 20.0;
-      const double fb = mi::net_buoyancy(truth, z * rho * mi::kGravity, rho, ballast);
+      const double fb = mi::net_buoyancy(truth, z * rho * mi::kGravity, rho, ballast, temp);
       const double U2 = u * u + w * w;
       double fx = 0.0, fz = fb;
       if (U2 > 1e-12) {
@@ -179,6 +185,51 @@ TEST(FlightFit, RecoversKnownParametersFromSyntheticLog) {
   EXPECT_NEAR(r.params.V_g, truth.V_g, 2e-6);  // 2 cc of 0.052 m^3
   // With the true model the speed through water is predicted to well under a cm/s.
   EXPECT_LT(r.U_validation.rms, 0.005);
+}
+
+// The hull's thermal expansion (alpha_T, as the Seaglider basestation's therm_expan): recovered from
+// a log through a thermocline with the compressibility known; and with alpha_T left out, the
+// compressibility absorbs it (cooling with depth looks like compression): what a fitted epsilon far
+// above the hull's stands in for in stratified water.
+TEST(FlightFit, RecoversHullThermalExpansionAndEpsilonAbsorbsItWhenLeftOut) {
+  mi::FlightParams truth;
+  truth.mass = 52.0;
+  truth.V_g = 52.0 / 1006.5;
+  truth.C_D0 = 0.21;
+  truth.epsilon = 5e-10;
+  truth.alpha_T = 4e-5;
+  truth.T_ref = 10.0;
+  const mi::FlightSeries s = mi::clean_series(synthetic_log(truth, 20.0, 11, true));
+  const mi::FlightDerived d = mi::derive(s);
+  mi::FlightParams start = truth;
+  start.C_D0 = 0.15;
+  start.V_g = truth.V_g - 30e-6;
+  start.alpha_T = 0.0;
+  mi::FlightFitOptions opt;
+  opt.parameters = {"C_D0", "V_g", "alpha_T"};
+  const double split = mi::split_time_at_fraction(s, d, 0.5);
+  const mi::FitReport r = mi::fit_flight_model(s, d, start, split, opt);
+  EXPECT_TRUE(r.converged);
+  const double se = r.standard_error.at("alpha_T");
+  EXPECT_LT(std::fabs(r.params.alpha_T - truth.alpha_T), 4.0 * se + 0.01 * truth.alpha_T)
+      << r.params.alpha_T << " se " << se;
+  EXPECT_LT(se, 0.25 * truth.alpha_T);
+  // Without alpha_T: epsilon takes the cooling. 11 K of 4e-5 /K against ~4e5 Pa is ~1.1e-9 /Pa.
+  mi::FlightParams start2 = start;
+  start2.alpha_T = 0.0;
+  opt.parameters = {"C_D0", "V_g", "epsilon"};
+  const mi::FitReport r2 = mi::fit_flight_model(s, d, start2, split, opt);
+  EXPECT_GT(r2.params.epsilon, truth.epsilon + 4.0 * r2.standard_error.at("epsilon")) << r2.params.epsilon;
+  // The excess is the cooling per pascal over the yo, alpha_T dT/dP ~ 4e-5 * 11 K / (38 m of water),
+  // to a factor of 2 (the thermocline is not linear in depth).
+  const double per_pa = truth.alpha_T * 11.0 / (38.0 * 1006.5 * mi::kGravity);
+  EXPECT_GT(r2.params.epsilon - truth.epsilon, 0.5 * per_pa) << r2.params.epsilon;
+  EXPECT_LT(r2.params.epsilon - truth.epsilon, 2.0 * per_pa) << r2.params.epsilon;
+  // And w alone can hardly tell the two apart through a monotone thermocline.
+  EXPECT_LT(std::fabs(r2.w_validation.rms - r.w_validation.rms), 0.0005);
+  std::printf("alpha_T fit %.3g +- %.2g; epsilon instead %.3g (truth %.3g, excess %.3g against %.3g); w val %.3f vs %.3f cm/s\n",
+              r.params.alpha_T, se, r2.params.epsilon, truth.epsilon, r2.params.epsilon - truth.epsilon, per_pa,
+              100 * r.w_validation.rms, 100 * r2.w_validation.rms);
 }
 
 TEST(FlightFit, CometValidatesAgainstDepthRateAndDvl) {

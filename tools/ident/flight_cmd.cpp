@@ -49,7 +49,7 @@ struct FlightOptions {
   std::string fit = "C_D0,V_g,epsilon";
   double mass = 70.0, V_g = std::nan(""), C_D0 = 0.15, a_h = 3.8, epsilon = 5e-10, area = 0.1;
   double aspect_ratio = 7.0, sweep_deg = 43.0, k1 = 0.2, k2 = 0.92;
-  double pitch_scale = 1.0, pitch_offset = 0.0, V_air = 0.0;
+  double pitch_scale = 1.0, pitch_offset = 0.0, V_air = 0.0, alpha_T = 0.0, T_ref = 10.0;
   double huber = 1.5, speed_weight = 0.0, fit_min_depth = 5.0, eval_min_depth = 3.0;
   double input_delay = 0.0, delay_search = 4.0;
   bool raw_w = false;
@@ -117,6 +117,9 @@ mi::FlightSeries from_generic_csv(const mi::CsvTable& t, const FlightOptions& o,
   s.ballast_m3 = scaled(t.at(o.col_ballast, what), 1e-6);
   s.speed_mps = (!o.col_speed.empty() && t.has(o.col_speed)) ? t.at(o.col_speed, what)
                                                              : std::vector<double>(t.rows(), mi::kNaN);
+  s.temperature_degc = (!o.col_temperature.empty() && t.has(o.col_temperature))
+                           ? t.at(o.col_temperature, what)
+                           : std::vector<double>(t.rows(), mi::kNaN);
   return s;
 }
 
@@ -155,6 +158,8 @@ mi::FlightSeries from_slocum(const FlightOptions& o) {
                                                       : from_nav("ballast_cc"), 1e-6);
   s.speed_mps = ctd.has("speed_through_water_dvl_mps") ? ctd.at("speed_through_water_dvl_mps", "ctd file")
                                                         : std::vector<double>(s.size(), mi::kNaN);
+  s.temperature_degc = ctd.has("temperature_degc") ? ctd.at("temperature_degc", "ctd file")
+                                                   : std::vector<double>(s.size(), mi::kNaN);
   return s;
 }
 
@@ -246,6 +251,7 @@ AppliedParams read_params_file(const std::string& path) {
                       {"sweep", &p.sweep},     {"oswald", &p.oswald},
                       {"C_D1_hull", &p.C_D1_hull}, {"k1", &p.k1},
                       {"k2", &p.k2},           {"input_delay_s", &a.input_delay_s},
+                      {"alpha_T", &p.alpha_T}, {"T_ref", &p.T_ref},
                       {"density_reference", nullptr}};
   for (auto it = fm.begin(); it != fm.end(); ++it) {
     const std::string k = it->first.as<std::string>();
@@ -256,7 +262,9 @@ AppliedParams read_params_file(const std::string& path) {
   for (const Key& k : keys) {
     const YAML::Node v = fm[k.name];
     if (!v) {
-      if (k.target == &a.input_delay_s || k.target == nullptr) continue;  // optional
+      // Optional: older fragments have no delay and no thermal term.
+      if (k.target == &a.input_delay_s || k.target == &p.alpha_T || k.target == &p.T_ref || k.target == nullptr)
+        continue;
       throw std::runtime_error(where + ": flight_model." + k.name + ": missing");
     }
     double x = 0.0;
@@ -321,6 +329,8 @@ void write_fragment(const std::string& path, const mi::FitReport& r, const Fligh
     << fmt::format("  pitch_scale: {:.6f}   # - {}\n", p.pitch_scale, se("pitch_scale"))
     << fmt::format("  pitch_offset: {:.7f}  # rad {}\n", p.pitch_offset, se("pitch_offset"))
     << fmt::format("  V_air: {:.6g}           # m^3 trapped air at the surface {}\n", p.V_air, se("V_air"))
+    << fmt::format("  alpha_T: {:.6g}         # 1/K hull thermal expansion {}\n", p.alpha_T, se("alpha_T"))
+    << fmt::format("  T_ref: {:.3f}           # deg C, V_g is the volume at this temperature\n", p.T_ref)
     << fmt::format("  S: {:.4f}               # m^2\n", p.S)
     << fmt::format("  aspect_ratio: {:.3f}\n", p.aspect_ratio)
     << fmt::format("  sweep: {:.7f}        # rad\n", p.sweep)
@@ -454,6 +464,8 @@ void run(const FlightOptions& o) {
   p0.pitch_scale = o.pitch_scale;
   p0.pitch_offset = o.pitch_offset;
   p0.V_air = o.V_air;
+  p0.alpha_T = o.alpha_T;
+  p0.T_ref = o.T_ref;
   mi::FlightFitOptions fo;
   fo.parameters = split_list(o.fit);
   fo.model = o.model == "steady" ? mi::FlightModelKind::kSteady : mi::FlightModelKind::kDynamic;
@@ -495,6 +507,7 @@ void run(const FlightOptions& o) {
   row("pitch_scale", r.params.pitch_scale, "-");
   row("pitch_offset", r.params.pitch_offset, "rad");
   row("V_air", r.params.V_air, "m^3");
+  row("alpha_T", r.params.alpha_T, "1/K");
   row("mass", r.params.mass, "kg");
   std::cout << fmt::format("{:<14} {:>14.6g} {:>12}   {}\n", "a_w (derived)", r.params.a_w(), "", "1/rad")
             << fmt::format("{:<14} {:>14.6g} {:>12}   {}\n", "C_D1 (derived)", r.params.C_D1(), "", "1/rad^2")
@@ -554,7 +567,8 @@ void add_flight_command(CLI::App& app) {
   cmd->add_option("--fit-until", o->fit_until, "fit on samples before this time (s, log time base)")->excludes(ff);
   cmd->add_option("--model", o->model, "dynamic (inertia + added mass) or steady (Merckelbach steady state)")
       ->capture_default_str();
-  cmd->add_option("--fit", o->fit, "comma-separated parameters to fit: C_D0,V_g,a_h,epsilon,pitch_scale,pitch_offset,V_air")
+  cmd->add_option("--fit", o->fit,
+                  "comma-separated parameters to fit: C_D0,V_g,a_h,epsilon,pitch_scale,pitch_offset,V_air,alpha_T")
       ->capture_default_str();
   cmd->add_option("--mass", o->mass, "vehicle mass, kg (fixed)")->capture_default_str();
   cmd->add_option("--V-g", o->V_g, "initial vehicle volume, m^3 (default mass / mean density)");
@@ -570,6 +584,9 @@ void add_flight_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--pitch-offset", o->pitch_offset, "rad (initial/fixed)")->capture_default_str();
   cmd->add_option("--V-air", o->V_air, "trapped air volume at the surface, m^3 (initial/fixed)")->capture_default_str();
+  cmd->add_option("--alpha-T", o->alpha_T, "hull thermal expansion, 1/K (initial/fixed; needs a temperature column)")
+      ->capture_default_str();
+  cmd->add_option("--T-ref", o->T_ref, "deg C at which the hull volume is V_g")->capture_default_str();
   cmd->add_option("--huber", o->huber, "Huber loss threshold in robust sigmas (0: least squares)")->capture_default_str();
   cmd->add_option("--speed-weight", o->speed_weight, "weight of logged speed (DVL) in the fit, 0: w only")
       ->capture_default_str();
@@ -595,7 +612,8 @@ void add_flight_command(CLI::App& app) {
                                  "apply this fitted model (an --out file) to the log: predict and score only");
   for (const char* fit_only : {"--fit", "--fit-fraction", "--fit-until", "--model", "--mass", "--V-g", "--C-D0",
                                "--a-h", "--epsilon", "--area", "--aspect-ratio", "--sweep-deg", "--k1", "--k2",
-                               "--pitch-scale", "--pitch-offset", "--V-air", "--huber", "--speed-weight",
+                               "--pitch-scale", "--pitch-offset", "--V-air", "--alpha-T", "--T-ref", "--huber",
+                               "--speed-weight",
                                "--fit-min-depth", "--input-delay", "--delay-search", "--out"})
     params->excludes(cmd->get_option(fit_only));
   cmd->callback([o, cmd] {
