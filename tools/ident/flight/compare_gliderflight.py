@@ -77,6 +77,8 @@ def main():
                     help="also calibrate gliderflight's DynamicCalibrate (slow: ~10 min)")
     ap.add_argument("--quick", action="store_true", help="skip gliderflight's DynamicGliderModel run (~20 s)")
     ap.add_argument("--write-doc", help="write the Markdown table here")
+    ap.add_argument("--save-npz", help="save every row's per-sample w and U with the masks here (for "
+                                       "tools/ident/flight/bootstrap_compare.py)")
     a = ap.parse_args()
 
     import gliderflight  # the venv's PyPI package
@@ -144,6 +146,15 @@ def main():
     noskill_up = np.nanmean(w_meas[fit & (pitch > 0)])
     noskill_dn = np.nanmean(w_meas[fit & (pitch <= 0)])
     noskill = np.where(pitch > 0, noskill_up, noskill_dn)
+
+    if a.save_npz:
+        arrays = dict(time_s=t, depth_m=ours["depth_m"], pitch_rad=pitch, w_meas=w_meas, U_meas=U_meas,
+                      fit=fit, validation=val, names=np.array([r[0] for r in rows]))
+        for k, (name, wm, Um, dt, par) in enumerate(rows):
+            arrays[f"w_{k}"] = np.asarray(wm)
+            arrays[f"U_{k}"] = np.asarray(Um)
+        np.savez(a.save_npz, **arrays)
+        print(f"saved {a.save_npz}")
 
     import re
     m = re.search(r"fit on t < ([0-9.]+)", ours_out)
