@@ -48,7 +48,7 @@ def rms_of(s2, n, idx):
 def compare(err_a, err_b, lab, units, rng, n_boot):
     """RMS of a, of b, the difference and its bootstrap CI over `units` (a list of unit-id arrays
     resampled separately)."""
-    n_units = lab.max() + 1 if lab.max() >= 0 else 0
+    n_units = max(int(lab.max()) + 1, max((int(u.max()) + 1 for u in units if u.size), default=0))
     sa, na = sums(err_a, lab, n_units)
     sb, nb = sums(err_b, lab, n_units)
     units = [u[(na[u] > 0) & (nb[u] > 0)] for u in units]
