@@ -279,10 +279,11 @@ CoefficientFit fit_hydro_coefficients(const RunsTable& table, const FitOptions& 
     }
   }
 
-  // The model (model/hydrodynamics.h) applies the rate damping (K_p p, K_q q, K_r r) V^2 about the
-  // BODY axes and rotates only the rest: M_b = R_BW (T - d) + d. For body-frame runs the flow-frame
-  // moments are therefore T = R_BW^T (M_b - d) + d, which needs the damping d: iterate from d = 0
-  // (the correction (I - R_BW^T) d vanishes where the rates or the angles do; a few passes).
+  // With hydro.rate_damping_frame: flow (model/hydrodynamics.h) the body moment is M_b = R_BW T
+  // within the linear limit, so T = R_BW^T M_b (to_flow_frame with d = 0), exactly. With body the
+  // model applies the rate damping (K_p p, K_q q, K_r r) V^2 about the BODY axes and rotates only
+  // the rest: M_b = R_BW (T - d) + d, so T = R_BW^T (M_b - d) + d, which needs the damping d:
+  // iterate from d = 0 (the correction (I - R_BW^T) d vanishes where the rates or the angles do).
   CoefficientFit fit;
   std::vector<std::string> problems;
   std::vector<std::string> refused;
@@ -291,7 +292,10 @@ CoefficientFit fit_hydro_coefficients(const RunsTable& table, const FitOptions& 
     problems.clear();
     refused.clear();
     fit_equations(runs, meas, sigma, options, fit, problems, refused);
-    if (table.frame == ForceFrame::kFlow || !problems.empty()) break;
+    fit.coefficients.rate_damping_frame = options.rate_damping_frame;
+    if (table.frame == ForceFrame::kFlow || options.rate_damping_frame == RateDampingFrame::kFlow ||
+        !problems.empty())
+      break;
     double change = 0.0, size = 0.0;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const Run& r = runs[i];

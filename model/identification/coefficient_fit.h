@@ -29,6 +29,9 @@ struct FitOptions {
   std::map<std::string, double> fixed;
   // Refuse a design whose column-normalised condition number exceeds this.
   double max_condition = 1e6;
+  // The frame of the rate damping the coefficients are for (hydro.rate_damping_frame): with kFlow
+  // body-frame runs are rotated whole, T = R_BW^T M_b; with kBody the damping is not rotated.
+  RateDampingFrame rate_damping_frame = RateDampingFrame::kFlow;
 };
 
 struct CoefficientEstimate {

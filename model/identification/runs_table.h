@@ -42,7 +42,8 @@ RunsTable parse_runs_csv(std::istream& in, const std::string& source);
 // Eq. 21-22 quantities of one run in the flow frame: D, SF, L (N) and T1, T2, T3 (N m). Body-frame
 // runs are rotated with R_BW(alpha, beta)^T (model/hydrodynamics.h flow_to_body), the moments as
 // T = R_BW^T (M_b - d) + d with d the body-axis rate damping (K_p p, K_q q, K_r r) V^2 that
-// hydro_body_wrench does not rotate (pass the current estimate; zero when unknown).
+// hydro_body_wrench does not rotate with hydro.rate_damping_frame: body (pass the current
+// estimate; zero when unknown, and always zero for the flow frame, where M_b = R_BW T).
 struct FlowFrameMeasurement {
   double D = 0.0, SF = 0.0, L = 0.0, T1 = 0.0, T2 = 0.0, T3 = 0.0;
 };

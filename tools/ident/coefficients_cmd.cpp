@@ -35,6 +35,7 @@ struct CoefficientsOptions {
   double noise = 0.01;
   unsigned seed = 1;
   std::string frame = "body";
+  std::string rate_damping_frame = "flow";  // hydro.rate_damping_frame the coefficients are for
 };
 
 // Paper Table 4 (no rudder terms in the paper).
@@ -59,6 +60,13 @@ gi::FitOptions fit_options(const CoefficientsOptions& o) {
     throw std::runtime_error("--weighting must be relative or uniform (got '" + o.weighting + "')");
   }
   f.max_condition = o.max_condition;
+  if (o.rate_damping_frame == "flow") {
+    f.rate_damping_frame = glider::model::RateDampingFrame::kFlow;
+  } else if (o.rate_damping_frame == "body") {
+    f.rate_damping_frame = glider::model::RateDampingFrame::kBody;
+  } else {
+    throw std::runtime_error("--rate-damping-frame must be flow or body (got '" + o.rate_damping_frame + "')");
+  }
   for (const auto& kv : o.fix) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw std::runtime_error("--fix '" + kv + "': expected KEY=VALUE");
@@ -88,6 +96,7 @@ void write_fragment(const std::string& path, const CoefficientsOptions& o, const
       f << fmt::format("  {}: {{value: {:.8g}, unit: {}}}   # {}\n", c.name, c.value, c.unit, note);
     }
   }
+  f << "  rate_damping_frame: " << o.rate_damping_frame << "   # the frame the rate terms were fitted in\n";
   if (!f) throw std::runtime_error("error writing '" + path + "'");
 }
 
@@ -191,6 +200,8 @@ void add_coefficients_command(CLI::App& app) {
   cmd->add_option("--fix", opts->fix, "KEY=VALUE: take a coefficient as known instead of fitting it (repeatable)");
   cmd->add_option("--weighting", opts->weighting, "relative (default: errors proportional to the loads) or uniform");
   cmd->add_option("--max-condition", opts->max_condition, "refuse designs worse conditioned than this (default 1e6)");
+  cmd->add_option("--rate-damping-frame", opts->rate_damping_frame,
+                  "frame of K_p p, K_q q, K_r r the coefficients are for: flow (default, the literature's) or body");
   cmd->add_option("--synthesize", opts->synthesize, "instead of fitting, write a synthetic campaign CSV here");
   cmd->add_option("--vehicle", opts->vehicle, "with --synthesize: vehicle file whose hydro coefficients to use");
   cmd->add_option("--noise", opts->noise, "with --synthesize: relative 1-sigma noise (default 0.01)");
