@@ -285,9 +285,9 @@ TEST_P(TurningReference, PlantMatchesTheIndependentEquationsOver500s) {
 INSTANTIATE_TEST_SUITE_P(BothFormsBothVehicles, TurningReference,
                          ::testing::Combine(::testing::Values(0, 1),
                                             ::testing::Values(RateDampingFrame::kFlow, RateDampingFrame::kBody)),
-                         [](const ::testing::TestParamInfo<TurningReference::ParamType>& info) {
-                           return std::string(std::get<0>(info.param) == 0 ? "uppglider" : "rogue") +
-                                  (std::get<1>(info.param) == RateDampingFrame::kFlow ? "_flow" : "_body");
+                         [](const ::testing::TestParamInfo<TurningReference::ParamType>& param_info) {
+                           return std::string(std::get<0>(param_info.param) == 0 ? "uppglider" : "rogue") +
+                                  (std::get<1>(param_info.param) == RateDampingFrame::kFlow ? "_flow" : "_body");
                          });
 
 // The comparison can fail: the other frame in the reference puts the paths metres apart.
