@@ -12,6 +12,7 @@
 //   ballast_m3      m^3 of buoyancy-engine volume, > 0 more buoyant (Slocum ballast_cc * 1e-6)
 //   density_kgm3    kg/m^3, in-situ
 //   speed_mps       m/s speed through water from an independent sensor (DVL), NaN where none
+//   temperature_degc deg C water temperature (the hull's thermal expansion), NaN where none
 #include <istream>
 #include <limits>
 #include <map>
@@ -41,7 +42,7 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
                    const std::vector<std::string>& text_columns = {});
 
 struct FlightSeries {
-  std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps;
+  std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps, temperature_degc;
   std::vector<int> line;  // optional: source line of each sample (CsvTable::lines), for messages
   std::string source;     // optional: the file, for messages
   // What clean_series dropped, for the caller's summary (a log is never shortened silently).
