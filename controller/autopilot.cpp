@@ -272,7 +272,10 @@ bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
   const GlideSetpoint& gs = dive ? lg.dive : lg.climb;
   PitchControl& pc = dive ? pitch_dive_ : pitch_climb_;
   const double theta_d = gs.theta + glide_trim_[dive ? 0 : 1];
-  out.setpoints.r_p1 = turning_ ? pc.step(gs, theta, theta, dt, false) : pc.step(gs, theta_d, theta, dt, settled);
+  // Feed-forward alone (plus the integral learnt) until the glide has settled after a turn: the
+  // pitch is still swinging onto the new glide and feedback would only move the mass twice.
+  const bool settled_now = !turning_ && seconds(in.utime - phase_start_utime_) > kSettleTime;
+  out.setpoints.r_p1 = settled_now ? pc.step(gs, theta_d, theta, dt, true) : pc.step(gs, theta, theta, dt, false);
   out.setpoints.m_b = m_b_cmd_;
 
   const double psi_d = heading_target(in, horizontal);

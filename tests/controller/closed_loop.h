@@ -28,6 +28,7 @@ struct Sample {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double theta = 0.0, psi = 0.0;
   double xi = 0.0;  // glide path angle through the water (truth)
+  double r_p1 = 0.0, m_b = 0.0, delta_r = 0.0;  // actuator positions (truth)
   ControllerOutput out;
 };
 
@@ -125,6 +126,9 @@ class ClosedLoop {
       const Eigen::Vector3d e = model::euler_from_quaternion(s.attitude);
       smp.theta = e.y();
       smp.psi = e.z();
+      smp.r_p1 = s.r_p.x();
+      smp.m_b = s.m_b;
+      smp.delta_r = s.delta_r;
       const Eigen::Vector3d v_rel = s.attitude * (s.v - s.attitude.toRotationMatrix().transpose() *
                                                             plant_.environment().current(s.position.z()));
       smp.xi = std::atan2(-v_rel.z(), std::hypot(v_rel.x(), v_rel.y()));
