@@ -166,13 +166,14 @@ double Autopilot::heading_target(const ControllerInput& in, double horizontal) {
 }
 
 void Autopilot::count_energy(const ActuatorsFeedback& fb) {
+  auto moved = [](const ActuatorFeedback& now, const ActuatorFeedback& before) {
+    const double d = now.position - before.position;
+    return now.valid && before.valid && std::isfinite(d) ? std::abs(d) : 0.0;
+  };
   if (have_fb_) {
-    if (fb.ballast_pump.valid && last_fb_.ballast_pump.valid)
-      counters_.pump_volume_moved += std::abs(fb.ballast_pump.position - last_fb_.ballast_pump.position);
-    if (fb.moving_mass.valid && last_fb_.moving_mass.valid)
-      counters_.moving_mass_travel += std::abs(fb.moving_mass.position - last_fb_.moving_mass.position);
-    if (fb.rudder.valid && last_fb_.rudder.valid)
-      counters_.rudder_travel += std::abs(fb.rudder.position - last_fb_.rudder.position);
+    counters_.pump_volume_moved += moved(fb.ballast_pump, last_fb_.ballast_pump);
+    counters_.moving_mass_travel += moved(fb.moving_mass, last_fb_.moving_mass);
+    counters_.rudder_travel += moved(fb.rudder, last_fb_.rudder);
   }
   last_fb_ = fb;
   have_fb_ = true;
@@ -182,10 +183,13 @@ bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
   const Leg& leg = mission_.legs[static_cast<std::size_t>(leg_)];
   const NavState& nav = in.nav;
   const double z = nav.position_ned.z();
-  const double w = nav.depth_rate;
+  // Non-finite estimates are taken as "no information" (the supervisor deals with a bad estimator).
+  const double w = std::isfinite(nav.depth_rate) ? nav.depth_rate : 0.0;
   const double theta = nav.euler.y();
   double xi = 0.0, horizontal = 0.0;
   glide_of(nav, xi, horizontal);
+  const bool glide_known = std::isfinite(xi) && std::isfinite(horizontal);
+  if (!glide_known) horizontal = 0.0;
   if (!leg.waypoints.empty()) {
     (void)heading_target(in, horizontal);
     if (waypoints_done_) {
@@ -199,7 +203,9 @@ bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
       return false;  // fly the new leg
     }
   }
-  const double m_b_now = in.actuators.ballast_pump.valid ? in.actuators.ballast_pump.position : m_b_cmd_;
+  const double m_b_now = in.actuators.ballast_pump.valid && std::isfinite(in.actuators.ballast_pump.position)
+                             ? in.actuators.ballast_pump.position
+                             : m_b_cmd_;
   GlideSetpoint neutral = leg.dive;
   neutral.m0 = 0.0;
   const double m_b_neutral = ballast_for(neutral, nav.water_density);
@@ -216,8 +222,9 @@ bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
     }
   }
   const bool settled = !turning_ && seconds(in.utime - phase_start_utime_) > kSettleTime;
-  if (settled) {
-    speed_sum_ += nav.velocity_body.norm();
+  const double speed = nav.velocity_body.norm();
+  if (settled && glide_known && std::isfinite(speed)) {
+    speed_sum_ += speed;
     ++speed_n_;
     double& trim = glide_trim_[descending ? 0 : 1];
     trim = std::clamp(trim + (g.xi - xi) * dt / 200.0, -5.0 * kDeg, 5.0 * kDeg);

@@ -17,7 +17,7 @@ double wrap_pi(double a) {
 
 double PitchControl::step(const GlideSetpoint& g, double theta_d, double theta, double dt, bool integrate) {
   const double gain = g.pitch_per_r_p1 < -1e-3 ? g.pitch_per_r_p1 : k_.default_pitch_per_r_p1;
-  double e = std::isfinite(theta) ? theta_d - theta : 0.0;
+  double e = std::isfinite(theta) && std::isfinite(theta_d) ? theta_d - theta : 0.0;
   if (std::abs(e) < k_.error_deadband) e = 0.0;
   if (integrate) integral_ = std::clamp(integral_ + k_.k_i * e * dt / gain, -k_.integral_limit, k_.integral_limit);
   const auto& mm = p_->moving_mass;
@@ -41,7 +41,9 @@ double HeadingControl::slew(double target, double dt) {
 double HeadingControl::hold(double dt) { return slew(0.0, dt); }
 
 double HeadingControl::step(double psi_d, double psi, double psi_dot, double b, double dt) {
-  if (std::abs(b) < 1e-4 || !std::isfinite(psi) || !std::isfinite(psi_dot)) return hold(dt);
+  if (std::abs(b) < 1e-4 || !std::isfinite(psi) || !std::isfinite(psi_d) || !std::isfinite(psi_dot) ||
+      !std::isfinite(dt))
+    return hold(dt);
   double e = wrap_pi(psi_d - psi);
   // Near +-pi keep turning the way we turn: no flip-flop across the wrap.
   if (std::abs(e) > 2.8 && e * last_error_ < 0.0) e = std::copysign(2.0 * kPi - std::abs(e), last_error_);
@@ -52,7 +54,9 @@ double HeadingControl::step(double psi_d, double psi, double psi_dot, double b, 
   const double k_d = reversed ? k_.k_d_reversed : k_.k_d;
   const double r_d = std::clamp(e / T, -k_.max_turn_rate, k_.max_turn_rate);
   const double lim = p_->rudder.limit;
-  const double raw = (r_d + integral_ + k_d * (r_d - psi_dot)) / b;
+  // The integral is a turn-rate bias learnt in the dives; it is not carried into the reversed
+  // phase, where dividing it by the weak b would saturate the rudder.
+  const double raw = (r_d + (reversed ? 0.0 : integral_) + k_d * (r_d - psi_dot)) / b;
   // Anti-windup: integrate only while the command is not saturated in the direction of the error.
   const bool saturated = std::abs(raw) >= lim && (raw > 0) == (e / b > 0);
   if (!saturated && !reversed && std::abs(e) >= k_.error_deadband)

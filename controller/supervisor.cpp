@@ -1,5 +1,6 @@
 #include "controller/supervisor.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace glider::controller {
@@ -174,8 +175,12 @@ ActuatorSetpoints Supervisor::abort_setpoints(const ActuatorsFeedback& fb) const
   const model::VehicleParams& p = *vehicle_;
   // A dead actuator is held where it is (commanding it cannot help; it must not surprise it when
   // it comes back).
-  sp.m_b = fb.ballast_pump.ok || !fb.ballast_pump.valid ? p.pump.m_b_min : fb.ballast_pump.position;
-  sp.r_p1 = fb.moving_mass.ok || !fb.moving_mass.valid ? p.moving_mass.r_p1_min : fb.moving_mass.position;
+  auto held = [](const ActuatorFeedback& a, double lo, double hi, double abort_value) {
+    if (a.ok || !a.valid || !std::isfinite(a.position)) return abort_value;
+    return std::clamp(a.position, lo, hi);
+  };
+  sp.m_b = held(fb.ballast_pump, p.pump.m_b_min, p.pump.m_b_max, p.pump.m_b_min);
+  sp.r_p1 = held(fb.moving_mass, p.moving_mass.r_p1_min, p.moving_mass.r_p1_max, p.moving_mass.r_p1_min);
   sp.delta_r = 0.0;
   sp.emergency_surface = true;
   return sp;

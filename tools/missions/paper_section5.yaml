@@ -16,6 +16,6 @@ abort:
   operator_link_timeout: 0
 legs:
   - {dive_depth: 28, climb_depth: 10, glide_angle_deg: 30, net_buoyancy: 0.4, heading_deg: 0, yos: 1, surface_after: false}
-  - {dive_depth: 28, climb_depth: 10, glide_angle_deg: 30, net_buoyancy: 0.4, heading_deg: 36, yos: 2, surface_after: false}
-  - {dive_depth: 28, climb_depth: 10, glide_angle_deg: 30, net_buoyancy: 0.4, heading_deg: -6, yos: 2, surface_after: false}
+  - {dive_depth: 28, climb_depth: 10, glide_angle_deg: 30, net_buoyancy: 0.4, heading_deg: 36, yos: 3, surface_after: false}
+  - {dive_depth: 28, climb_depth: 10, glide_angle_deg: 30, net_buoyancy: 0.4, heading_deg: -6, yos: 3, surface_after: false}
   - {dive_depth: 28, climb_depth: 10, glide_angle_deg: 30, net_buoyancy: 0.4, heading_deg: -6, yos: 1}
