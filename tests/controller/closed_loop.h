@@ -51,6 +51,8 @@ struct ClosedLoopOptions {
   double noise_depth_rate = 0.0;  // m/s
   double noise_velocity = 0.0;    // m/s, on each body velocity component
   unsigned seed = 1;
+  // The vehicle the plant flies, when it differs from the one the autopilot knows (model error).
+  const model::VehicleParams* plant_vehicle = nullptr;
 };
 
 class ClosedLoop {
@@ -61,7 +63,11 @@ class ClosedLoop {
   using CommandHook = std::function<void(double t, model::ActuatorCommands&)>;
 
   ClosedLoop(const model::VehicleParams& p, const Mission& m, const ClosedLoopOptions& o = {})
-      : params_(p), opt_(o), plant_(p, environment(o), settings(o)), autopilot_(p, m), rng_(o.seed) {
+      : params_(p),
+        opt_(o),
+        plant_(o.plant_vehicle ? *o.plant_vehicle : p, environment(o), settings(o)),
+        autopilot_(p, m),
+        rng_(o.seed) {
     model::State s;
     s.position = {0.0, 0.0, o.start_depth};
     s.attitude = model::quaternion_from_euler(0.0, 0.0, o.start_heading);

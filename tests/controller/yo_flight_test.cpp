@@ -84,6 +84,18 @@ TEST(YoFlight, UppgliderSurveyWithNavigationNoise) {
   expect_requirements(fly("uppglider", "survey_100m", o, 100.0), 100.0);
 }
 
+// Model error: the real vehicle is 50 g heavier and its trim lead 3 mm further forward than the
+// vehicle file says. The buoyancy bias learnt at the inflections and the pitch integral take it up.
+TEST(YoFlight, UppgliderSurveyWithModelError) {
+  model::VehicleParams real = sim::vehicle("uppglider");
+  real.displaced_mass -= 0.05;
+  real.r_w.x() += 0.003;
+  sim::ClosedLoopOptions o;
+  o.current_ned = {0.1, 0.0, 0.0};
+  o.plant_vehicle = &real;
+  expect_requirements(fly("uppglider", "survey_100m", o, 100.0), 100.0);
+}
+
 // ROGUE in its 10 m tank (fresh water, its nominal density): bands 2-8 m at 35 deg. It has no
 // rudder effect, so no heading is commanded: the heading must simply not wander (a cross current
 // cannot turn it).
