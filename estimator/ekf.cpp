@@ -260,6 +260,7 @@ bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Ei
 
   const bool pass = ratio <= 1.0;
   if (m.gate_fault) {
+    if (!pass) health_.rejected_bits |= bit(s);
     m.gate_passes = pass ? m.gate_passes + 1 : 0;
     if (m.gate_passes >= cfg_.passes_for_recovery) {
       m.gate_fault = false;

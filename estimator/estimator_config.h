@@ -33,7 +33,7 @@ struct EstimatorConfig {
   // fraction of the hull, which a few mm of depth error change by newtons, and the model there is
   // a simplification (heave-damping stand-in, added mass kept at its submerged value): more
   // velocity noise there (docs/estimator.md).
-  double surface_velocity_process_noise = 0.005;  // m/s^2/sqrt(Hz)
+  double surface_velocity_process_noise = 0.003;  // m/s^2/sqrt(Hz)
   double surface_depth = 0.5;                     // m
   double position_process_noise = 1.0e-3;   // m/sqrt(s)
   double current_random_walk = 2.0e-4;      // m/s/sqrt(s)
@@ -42,7 +42,7 @@ struct EstimatorConfig {
   double gyro_fault_rate_noise = 0.02;      // rad/s/sqrt(Hz)
 
   // --- Measurement noise ---
-  double accel_noise = 0.05;        // m/s^2 per sample (sensor ~0.014 + accelerations the model misses)
+  double accel_noise = 0.07;        // m/s^2 per sample (sensor ~0.014 + accelerations the model misses)
   double heading_noise = 0.035;     // rad per sample (2 deg: residual iron, tilt compensation)
   double depth_noise = 0.01;        // m per sample (MS5837-30BA 0.2 mbar RMS = 2 mm, + waves)
   double gps_velocity_noise = 0.1;  // m/s per fix

@@ -90,6 +90,14 @@ void GliderProcess::jacobian(const NavState& x, const ProcessInput& u, const Eig
   s = s0;
   s.position.z() += kStepZ;
   J.d_z = (eval(s) - v_dot0) / kStepZ;
+  if (x.p.z() < cfg_.surface_depth) {
+    // Floating: the forces hang on the submerged fraction, whose slope in depth jumps where the
+    // hull goes under; a linearisation through it (and through the buoyancy offset, which sets the
+    // float line) builds cross-covariances that are wrong once the hull is under. There the
+    // filter does not linearise the model in depth and buoyancy (they still enter v_dot).
+    J.d_z.setZero();
+    J.d_mb.setZero();
+  }
 }
 
 void GliderProcess::propagate(NavState& x, const ProcessInput& u, double dt, const DynamicsJacobian& J,

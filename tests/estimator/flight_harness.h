@@ -34,7 +34,7 @@ struct FlightConfig {
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
   double psi0 = 20.0 * kDeg;         // initial heading
-  double rudder = 0.0;               // rad, during dives of odd number (a heading change)
+  double rudder = 0.0;               // rad, during the 1st, 3rd, ... dive (a heading change)
   double gravity = 9.80665;
   double density = 1025.0;           // kg/m^3 (the filter's default water_density)
   double plant_dt = 0.01;            // s
@@ -74,7 +74,7 @@ class SawtoothFlight {
   }
   model::ActuatorCommands commands() const {
     switch (phase_) {
-      case Phase::kDive: return {dive_.r_p1, dive_.m_b, (yo_ % 2 == 1) ? cfg_.rudder : 0.0};
+      case Phase::kDive: return {dive_.r_p1, dive_.m_b, (yo_ % 2 == 0) ? cfg_.rudder : 0.0};
       default: return {climb_.r_p1, climb_.m_b, 0.0};
     }
   }
