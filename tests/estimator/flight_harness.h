@@ -142,6 +142,33 @@ class SawtoothFlight {
   Eigen::Vector2d dive_start_ = Eigen::Vector2d::Zero();
 };
 
+// The truth at the plant steps, keyed by the sensors' clock (us), for NEES at the filter's own
+// (delayed) time: position and velocity interpolated between the bracketing steps.
+class TruthHistory {
+ public:
+  void record(std::int64_t utime, const NavState& x) {
+    hist_.emplace_back(utime, x);
+    while (hist_.size() > 100) hist_.pop_front();
+  }
+  bool at(std::int64_t utime, NavState& out) const {
+    for (std::size_t i = 1; i < hist_.size(); ++i) {
+      const auto& [ta, a] = hist_[i - 1];
+      const auto& [tb, b] = hist_[i];
+      if (utime < ta || utime > tb) continue;
+      const double s = tb > ta ? static_cast<double>(utime - ta) / static_cast<double>(tb - ta) : 0.0;
+      out = s < 0.5 ? a : b;
+      out.p = a.p + s * (b.p - a.p);
+      out.v = a.v + s * (b.v - a.v);
+      out.q = a.q.slerp(s, b.q);
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  std::deque<std::pair<std::int64_t, NavState>> hist_;
+};
+
 struct SensorNoise {
   double gyro_sigma = 0.015 * kDeg * std::sqrt(34.0);     // DS-000189 0.015 dps/rtHz over ~34 Hz NBW
   double accel_sigma = 230e-6 * 9.80665 * std::sqrt(34.0);  // 230 ug/rtHz over ~34 Hz
@@ -169,11 +196,13 @@ class ScriptedSensors {
   // Advances the flight by one tick (20 ms) and fills `in`. Returns false at the end.
   bool tick(SawtoothFlight& f, EstimatorInput& in) {
     if (!f.step()) return false;
+    record(f);
     // Samples at the middle of the tick (10 ms before the tick time).
     const model::SensorTruth t = f.plant().truth();
     const model::State& s = f.plant().state();
     const std::int64_t t_sample = to_us(f.time());
     if (!f.step()) return false;
+    record(f);
     in = EstimatorInput{};
     in.utime = to_us(f.time());
     in.imu_new = true;
@@ -212,6 +241,7 @@ class ScriptedSensors {
   }
   const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
   const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
+  const TruthHistory& truth() const { return truth_; }
   static std::int64_t to_us(double t) { return static_cast<std::int64_t>(std::llround(t * 1e6)); }
 
  private:
@@ -219,7 +249,14 @@ class ScriptedSensors {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
+  void record(const SawtoothFlight& f) {
+    NavState x = f.truth_nav();
+    x.bg = gyro_bias_;
+    x.ba = accel_bias_;
+    truth_.record(to_us(f.time()), x);
+  }
   std::deque<GpsMeasurement> gps_pending_;
+  TruthHistory truth_;
   long tick_ = 0;
 };
 

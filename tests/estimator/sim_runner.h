@@ -45,20 +45,12 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
   EstimatorInput in;
   double att2 = 0.0, dep2 = 0.0;
   long n = 0;
-  std::deque<std::pair<std::int64_t, NavState>> truth_hist;
   Phase last_phase = f.phase();
   Eigen::Vector2d dr = Eigen::Vector2d::Zero(), last_true = f.plant().state().position.head<2>();
   double dist = 0.0;
   double next_nees = warmup;
   double surface_since = -1.0;
   while (sensors.tick(f, in)) {
-    // Truth at the sample time (for NEES at the filter's delayed time).
-    NavState tr = f.truth_nav();
-    tr.bg = sensors.gyro_bias();
-    tr.ba = sensors.accel_bias();
-    truth_hist.emplace_back(in.imu.utime, tr);
-    while (truth_hist.size() > 200) truth_hist.pop_front();
-
     ekf.step(in);
     const Estimate& e = ekf.estimate();
     const double t = f.time();
@@ -109,14 +101,13 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
     // NEES every 10 s at the filter's own time.
     if (e.initialised && t > next_nees) {
       next_nees += 10.0;
-      for (const auto& [ut, x] : truth_hist) {
-        if (ut != ekf.filter_utime()) continue;
+      NavState x;
+      if (sensors.truth().at(ekf.filter_utime(), x)) {
         const ErrorVector err = difference(x, ekf.state());
         const double q = err.dot(ekf.covariance().ldlt().solve(err));
         m.nees.push_back(q);
         m.nees_sum += q;
         ++m.nees_samples;
-        break;
       }
     }
   }
