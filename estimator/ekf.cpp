@@ -273,6 +273,7 @@ bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Ei
     if (++m.gate_failures >= failures_for_fault) {
       m.gate_fault = true;
       m.gate_passes = 0;
+      m.gate_fault_since = utime;
     }
     return false;
   }
@@ -342,6 +343,20 @@ void Ekf::fuse_pressure(const PressureEntry& e) {
   y(0) = cfg_.depth_from_pressure(e.m.pressure) - x_.p.z();
   r(0) = cfg_.depth_noise * cfg_.depth_noise;
   fuse<1>(EstimatorSensor::kPressure, y, H, r, cfg_.depth_gate, cfg_.gate_failures_for_fault, e.m.utime);
+  Monitor& m = mon(EstimatorSensor::kPressure);
+  if (m.gate_fault && e.m.utime - m.gate_fault_since > to_us(cfg_.depth_reset_after)) {
+    // The depth has failed its gate for long and the data are not frozen: reset the depth to it,
+    // uncorrelated, and reopen the velocity and buoyancy (which carried the filter off).
+    x_.p.z() += y(0);
+    P_.row(kIdxP + 2).setZero();
+    P_.col(kIdxP + 2).setZero();
+    P_(kIdxP + 2, kIdxP + 2) = r(0);
+    for (int k = 0; k < 3; ++k) P_(kIdxV + k, kIdxV + k) += cfg_.initial_velocity_sigma * cfg_.initial_velocity_sigma;
+    P_(kIdxMb, kIdxMb) += cfg_.initial_buoyancy_sigma * cfg_.initial_buoyancy_sigma;
+    m.gate_fault = false;
+    m.gate_failures = 0;
+    ++health_.depth_resets;
+  }
 }
 
 void Ekf::fuse_gps(const GpsEntry& e) {

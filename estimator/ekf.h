@@ -85,6 +85,7 @@ class Ekf {
     std::int64_t last_utime = 0;
     double nis_avg = 0.0;
     std::int64_t nis_utime = 0;
+    std::int64_t gate_fault_since = 0;
     bool faulty() const { return frozen || gate_fault || stopped; }
   };
   static constexpr int kSensors = static_cast<int>(EstimatorSensor::kCount);

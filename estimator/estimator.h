@@ -97,6 +97,7 @@ struct EstimatorHealth {
   std::uint32_t late_samples = 0;     // older than the fusion horizon: dropped, never fused as new
   std::uint32_t buffer_overflows = 0; // sample buffers full: dropped
   std::uint32_t invalid_samples = 0;  // marked invalid by the runtime: not used
+  std::uint32_t depth_resets = 0;     // depth reset to the pressure after a long gate failure
 };
 
 struct EstimatorConfig;  // estimator/estimator_config.h: noises, gates, bounds, declination, ...

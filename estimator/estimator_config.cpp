@@ -30,6 +30,8 @@ void EstimatorConfig::validate() const {
   non_negative(accel_bias_random_walk, "accel_bias_random_walk");
   positive(velocity_process_noise, "velocity_process_noise");
   positive(surface_velocity_process_noise, "surface_velocity_process_noise");
+  positive(stall_velocity_process_noise, "stall_velocity_process_noise");
+  require(std::isfinite(stall_alpha) && stall_alpha > 0.0 && stall_alpha < M_PI / 2, "stall_alpha", "must be in (0, pi/2) rad");
   require(std::isfinite(surface_depth) && surface_depth >= 0.0 && surface_depth < 10.0, "surface_depth",
           "must be in [0, 10) m");
   non_negative(position_process_noise, "position_process_noise");
@@ -50,6 +52,7 @@ void EstimatorConfig::validate() const {
   require(frozen_repeats >= 2, "frozen_repeats", "must be >= 2");
   positive(imu_timeout, "imu_timeout");
   positive(pressure_timeout, "pressure_timeout");
+  positive(depth_reset_after, "depth_reset_after");
   positive(nis_time_constant, "nis_time_constant");
   require(std::isfinite(nis_high_ratio) && nis_high_ratio > 1.0, "nis_high_ratio", "must be > 1");
   require(std::isfinite(declination) && std::abs(declination) <= M_PI, "declination", "must be in [-pi, pi] rad");
@@ -186,6 +189,8 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"velocity_process_noise", {&c.velocity_process_noise, 1e-7, 10.0}},
       {"surface_velocity_process_noise", {&c.surface_velocity_process_noise, 1e-7, 10.0}},
       {"surface_depth", {&c.surface_depth, 0.0, 9.99}},
+      {"stall_velocity_process_noise", {&c.stall_velocity_process_noise, 1e-7, 10.0}},
+      {"stall_alpha", {&c.stall_alpha, 0.01, 1.57}},
 
       {"position_process_noise", {&c.position_process_noise, 0.0, 10.0}},
       {"current_random_walk", {&c.current_random_walk, 0.0, 1.0}},
@@ -202,6 +207,7 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"gps_gate", {&c.gps_gate, 1.0, 100.0}},
       {"imu_timeout", {&c.imu_timeout, 1e-3, 60.0}},
       {"pressure_timeout", {&c.pressure_timeout, 1e-3, 60.0}},
+      {"depth_reset_after", {&c.depth_reset_after, 0.1, 3600.0}},
       {"nis_time_constant", {&c.nis_time_constant, 0.1, 3600.0}},
       {"nis_high_ratio", {&c.nis_high_ratio, 1.0001, 1000.0}},
       {"declination", {&c.declination, -M_PI, M_PI}},

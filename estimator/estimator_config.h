@@ -35,6 +35,11 @@ struct EstimatorConfig {
   // velocity noise there (docs/estimator.md).
   double surface_velocity_process_noise = 0.003;  // m/s^2/sqrt(Hz)
   double surface_depth = 0.5;                     // m
+  // Outside the flow angles where the model's eq. 21-22 fits hold (|alpha| above stall_alpha, e.g.
+  // a ROGUE sinking nose-down before it starts to glide) the model cannot say when the flow
+  // attaches: more velocity noise there too.
+  double stall_velocity_process_noise = 0.01;     // m/s^2/sqrt(Hz)
+  double stall_alpha = 0.4363323129985824;        // rad (25 deg, model::SteadyGlideOptions::alpha_max)
   double position_process_noise = 1.0e-3;   // m/sqrt(s)
   double current_random_walk = 2.0e-4;      // m/s/sqrt(s)
   double buoyancy_random_walk = 2.0e-5;     // kg/sqrt(s)
@@ -61,6 +66,9 @@ struct EstimatorConfig {
   int frozen_repeats = 10;           // bit-identical samples in a row: frozen
   double imu_timeout = 0.5;          // s without an IMU sample: stopped
   double pressure_timeout = 2.0;     // s without a pressure sample: stopped
+  // Pressure failing its gate this long while not frozen: the filter, not the sensor, has gone
+  // wrong (PX4 EKF2 resets its height the same way): depth reset to the measurement.
+  double depth_reset_after = 5.0;    // s
   // Health: NIS / dof averaged (time constant nis_time_constant) above nis_high_ratio: unhealthy.
   double nis_time_constant = 30.0;   // s
   double nis_high_ratio = 4.0;
