@@ -47,7 +47,9 @@ void run_vehicle(const std::string& vehicle, const FlightConfig& fc, int seeds, 
     EXPECT_GE(m.surfacings.size(), static_cast<std::size_t>(fc.yos));
     // (ROGUE: known false alarm of the accelerometer while it sinks stalled at the dive start,
     // where the model's accelerations are outside its fits; docs/estimator.md.)
-    if (expect_no_faults) EXPECT_EQ(m.fault_bits_seen, 0u) << "a healthy sensor was declared faulty (seed " << seed << ")";
+    if (expect_no_faults) {
+      EXPECT_EQ(m.fault_bits_seen, 0u) << "a healthy sensor was declared faulty (seed " << seed << ")";
+    }
   }
   // NEES: the sum over all samples is chi-square with 18 n dof; its two-sided 99 % interval is
   // within 18 n +- 2.58 sqrt(36 n).
