@@ -14,6 +14,8 @@ namespace glider::estimator::testing {
 namespace {
 
 bool long_run() { return std::getenv("GLIDER_LONG") != nullptr && std::string(std::getenv("GLIDER_LONG")) == "1"; }
+// GLIDER_LONG_SEEDS overrides the 50 seeds of the long run.
+int long_seeds() { return std::getenv("GLIDER_LONG_SEEDS") ? std::atoi(std::getenv("GLIDER_LONG_SEEDS")) : 50; }
 
 struct Summary {
   double att_max = 0, dep_max = 0, cur_max = 0, worst_pct = 0, dr_ratio_min = 1e9, nees_sum = 0;
@@ -77,7 +79,7 @@ TEST(EkfHil, UppgliderThroughTheSensorEmulators) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("uppglider", fc, long_run() ? 50 : 1, !long_run(), true);
+  run_vehicle("uppglider", fc, long_run() ? long_seeds() : 1, !long_run(), true);
 }
 
 TEST(EkfHil, RogueThroughTheSameConfigPath) {
@@ -87,7 +89,7 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("rogue", fc, long_run() ? 50 : 1, !long_run(), false);
+  run_vehicle("rogue", fc, long_run() ? long_seeds() : 1, !long_run(), false);
 }
 
 }  // namespace
