@@ -31,3 +31,13 @@ check_include_file_cxx(linux/can/raw.h GLIDER_HAVE_SOCKETCAN_HEADERS)
 if(NOT GLIDER_HAVE_SOCKETCAN_HEADERS)
   message(FATAL_ERROR "linux/can/raw.h not found: install linux-libc-dev (tools/glider setup)")
 endif()
+
+# libgps (Debian libgps-dev) for the gpsd GPS backend; without it GpsdSource refuses to start.
+pkg_check_modules(LIBGPS IMPORTED_TARGET libgps)
+add_library(glider_libgps INTERFACE)
+if(LIBGPS_FOUND)
+  target_link_libraries(glider_libgps INTERFACE PkgConfig::LIBGPS)
+  target_compile_definitions(glider_libgps INTERFACE GLIDER_HAVE_LIBGPS=1)
+else()
+  message(STATUS "libgps not found: the gpsd backend is disabled (install libgps-dev)")
+endif()
