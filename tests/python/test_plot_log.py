@@ -206,6 +206,7 @@ def test_log_without_glider_messages_is_bad_input(tmp_path):
     assert "no glider message" in r.stderr and str(path) in r.stderr
 
 
+@pytest.mark.skipif(sys.prefix == sys.base_prefix, reason="tools/glider needs the project venv (GLIDER_VENV)")
 def test_glider_plot_takes_a_log_folder_or_a_csv(tmp_path):
     run = tmp_path / "run"
     run.mkdir()
@@ -214,7 +215,7 @@ def test_glider_plot_takes_a_log_folder_or_a_csv(tmp_path):
     cols = "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,rp1,rp2,rp3,m_b,delta_r"
     rows = [",".join(str(v) for v in [0.1 * k, 0.05 * k, 0, 0.02 * k] + [0.0] * 14) for k in range(50)]
     csv.write_text(cols + "\n" + "\n".join(rows) + "\n")
-    env = {**os.environ, "GLIDER_VENV": str(pathlib.Path(sys.executable).parents[1]),
+    env = {**os.environ, "GLIDER_VENV": sys.prefix,
            "GLIDER_BUILD_DIR": str(BUILD)}
     r = subprocess.run([str(ROOT / "tools" / "glider"), "plot", str(run)], capture_output=True, text=True,
                        env=env, timeout=300)
