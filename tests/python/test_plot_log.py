@@ -84,7 +84,8 @@ def synthetic_events(duration=120.0, rate=10.0):
             out.append((utime, "GLIDER_PRESSURE", p.encode()))
         if k % 5 == 0:
             m = mission_status_t()
-            m.utime, m.mode, m.mode_name, m.target_depth = utime, 1 if diving else 2, "descend" if diving else "climb", 20.0
+            m.utime, m.target_depth = utime, 20.0
+            m.mode, m.mode_name = (1, "descend") if diving else (2, "climb")
             out.append((utime, "GLIDER_MISSION", m.encode()))
         if k % int(rate) == 0:
             loop = loop_stats_t()
@@ -191,7 +192,8 @@ def test_missing_channels_skip_their_figures(tmp_path):
     events = [e for e in synthetic_events(duration=30.0) if e[1] == "GLIDER_PRESSURE"]
     path = tmp_path / "pressure_only.lcmlog"
     write_log(path, events)
-    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True, timeout=300)
+    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True,
+                       timeout=300)
     assert r.returncode == 0, r.stderr
     assert {pathlib.Path(p).name for p in r.stdout.split()} == {"position.png", "path.png"}
     assert "skipped estimate_error.png" in r.stderr
@@ -201,7 +203,8 @@ def test_missing_channels_skip_their_figures(tmp_path):
 def test_log_without_glider_messages_is_bad_input(tmp_path):
     path = tmp_path / "empty.lcmlog"
     write_log(path, [(T0, "SOMETHING_ELSE", b"x")])
-    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True, timeout=300)
+    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True,
+                       timeout=300)
     assert r.returncode == 2
     assert "no glider message" in r.stderr and str(path) in r.stderr
 

@@ -7,7 +7,7 @@ Writes into OUT_DIR (default: the run's folder) each figure whose channels the l
   orientation.png     phi, theta, psi: estimate, and truth in HIL        (paper Fig. 6, right)
   position.png        x, y, z: estimate, truth, pressure depth, GPS fixes (paper Fig. 7)
   path.png            3-D path, x-z and x-y projections                   (paper Fig. 8)
-  actuators.png       rudder, moving mass, ballast: command and measured
+  actuators.png       rudder, moving mass, ballast: command and measured (else the plant's, from truth)
   estimate_error.png  estimate - truth with the 3-sigma bounds of the covariance diagonal (HIL)
   mission.png         mode, depth against target depth, supervisor events
   loop.png            wake-up lateness, tick compute time, overruns
@@ -118,6 +118,11 @@ def supervisor_events(log):
 
 
 def actuator_tracks(log):
+    """Command and measured from GLIDER_ACTUATORS; else the plant's own positions (glider-sim logs)."""
+    if not log.has("GLIDER_ACTUATORS"):
+        c = "GLIDER_TRUTH"
+        return [Track("truth", {"t": log.t(c), "rp1": log.field(c, "r_p")[:, 0], "m_b": log.field(c, "m_b"),
+                                "delta_r": log.field(c, "delta_r")}, TRUTH_STYLE)]
     c = "GLIDER_ACTUATORS"
     t = log.t(c)
     cmd = {"t": t, "rp1": log.field(c, "moving_mass_cmd"), "m_b": log.field(c, "ballast_cmd"),
@@ -168,7 +173,8 @@ def plot_mission(log, events, out):
         for m in log.messages[c]:
             names.setdefault(m.mode, m.mode_name or str(m.mode))
         axes[0].set_yticks(sorted(names), [names[k] for k in sorted(names)])
-        axes[1].plot(t, log.field(c, "target_depth"), label="target depth", **{**LINE, "color": "C1", "ls": "--"})
+        axes[1].plot(t, log.field(c, "target_depth"), label="target depth",
+                     **{**LINE, "color": "C1", "ls": "--"})
     for track in [tr for tr in [estimate_track(log), truth_track(log)] + sensor_tracks(log) if tr]:
         if "z" in track.data and track.label != "GPS fix":
             axes[1].plot(track.data["t"], track.data["z"], label=track.label, **{**LINE, **track.style})
@@ -190,7 +196,8 @@ def plot_loop(log, events, out):
     t = log.t(c)
     us = lambda name: 1e6 * log.field(c, name)  # noqa: E731
     data = [Track("max", {"t": t, "late": us("lateness_max"), "compute": us("compute_max")}, {"color": "C3"}),
-            Track("mean", {"t": t, "late": us("lateness_mean"), "compute": us("compute_mean")}, {"color": "C0"}),
+            Track("mean", {"t": t, "late": us("lateness_mean"), "compute": us("compute_mean")},
+                  {"color": "C0"}),
             Track("", {"t": t, "overruns": log.field(c, "overruns")}, {"color": "C3"})]
     period_ms = 1e3 * log.field(c, "period")
     time_panels(data, [("late", "wake-up lateness [us]", None), ("compute", "tick compute [us]", None),
@@ -223,7 +230,8 @@ def plot_log(path, out_dir, cov_index=None):
     emit("position.png", position, "no estimate, truth, pressure or GPS",
          lambda p: plot_position(position, p, events))
     emit("path.png", position, "no estimate, truth, pressure or GPS", lambda p: plot_path(position, p))
-    emit("actuators.png", log.has("GLIDER_ACTUATORS"), "no GLIDER_ACTUATORS",
+    emit("actuators.png", log.has("GLIDER_ACTUATORS") or log.has("GLIDER_TRUTH"),
+         "no GLIDER_ACTUATORS or GLIDER_TRUTH",
          lambda p: plot_actuators(actuator_tracks(log), p, events))
     emit("estimate_error.png", truth and est, "needs both the estimate and GLIDER_TRUTH (HIL)",
          lambda p: plot_estimate_error(est, truth, cov_index, p))
@@ -250,7 +258,8 @@ def main(argv):
     ap.add_argument("out_dir", nargs="?", help="where the PNG files go (default: the run's folder)")
     ap.add_argument("--cov-index", default=None, help="position=0,euler=3,velocity=6")
     args = ap.parse_args(argv[1:])
-    out_dir = args.out_dir or (args.log if os.path.isdir(args.log) else os.path.dirname(os.path.abspath(args.log)))
+    run_dir = args.log if os.path.isdir(args.log) else os.path.dirname(os.path.abspath(args.log))
+    out_dir = args.out_dir or run_dir
     try:
         cov_index = {**DEFAULT_COV_INDEX, **parse_cov_index(args.cov_index)} if args.cov_index else None
         if os.path.isfile(args.log):
