@@ -12,6 +12,7 @@
 //   ballast_m3      m^3 of buoyancy-engine volume, > 0 more buoyant (Slocum ballast_cc * 1e-6)
 //   density_kgm3    kg/m^3, in-situ
 //   speed_mps       m/s speed through water from an independent sensor (DVL), NaN where none
+//   temperature_degc deg C water temperature (the hull's thermal expansion), NaN where none
 #include <istream>
 #include <limits>
 #include <map>
@@ -23,8 +24,9 @@ namespace glider::model::identification {
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline constexpr double kGravity = 9.81;  // m/s^2, as in the Slocum / Seaglider flight models
 
-// A CSV table by column name; empty fields become NaN. Throws std::runtime_error naming the line
-// and column on a non-numeric field, a ragged row or an empty table.
+// A CSV table by column name; empty fields (and "nan") become NaN, missing data. Throws
+// std::runtime_error naming the line and column on a non-numeric or infinite field, a ragged row
+// or an empty table.
 struct CsvTable {
   std::vector<std::string> names;
   std::map<std::string, std::vector<double>> columns;
@@ -40,8 +42,9 @@ CsvTable parse_csv(std::istream& in, const std::string& source,
                    const std::vector<std::string>& text_columns = {});
 
 struct FlightSeries {
-  std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps;
+  std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps, temperature_degc;
   std::vector<int> line;  // optional: source line of each sample (CsvTable::lines), for messages
+  std::string source;     // optional: the file, for messages
   // What clean_series dropped, for the caller's summary (a log is never shortened silently).
   std::size_t dropped_incomplete = 0;      // a NaN in time, pressure, pitch, ballast or density
   std::size_t dropped_repeated_time = 0;   // the same time as the sample before

@@ -28,6 +28,7 @@ struct Sample {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double theta = 0.0, psi = 0.0;
   double xi = 0.0;  // glide path angle through the water (truth)
+  double r_p1 = 0.0, m_b = 0.0, delta_r = 0.0;  // actuator positions (truth)
   ControllerOutput out;
 };
 
@@ -50,6 +51,8 @@ struct ClosedLoopOptions {
   double noise_depth_rate = 0.0;  // m/s
   double noise_velocity = 0.0;    // m/s, on each body velocity component
   unsigned seed = 1;
+  // The vehicle the plant flies, when it differs from the one the autopilot knows (model error).
+  const model::VehicleParams* plant_vehicle = nullptr;
 };
 
 class ClosedLoop {
@@ -60,7 +63,11 @@ class ClosedLoop {
   using CommandHook = std::function<void(double t, model::ActuatorCommands&)>;
 
   ClosedLoop(const model::VehicleParams& p, const Mission& m, const ClosedLoopOptions& o = {})
-      : params_(p), opt_(o), plant_(p, environment(o), settings(o)), autopilot_(p, m), rng_(o.seed) {
+      : params_(p),
+        opt_(o),
+        plant_(o.plant_vehicle ? *o.plant_vehicle : p, environment(o), settings(o)),
+        autopilot_(p, m),
+        rng_(o.seed) {
     model::State s;
     s.position = {0.0, 0.0, o.start_depth};
     s.attitude = model::quaternion_from_euler(0.0, 0.0, o.start_heading);
@@ -125,6 +132,9 @@ class ClosedLoop {
       const Eigen::Vector3d e = model::euler_from_quaternion(s.attitude);
       smp.theta = e.y();
       smp.psi = e.z();
+      smp.r_p1 = s.r_p.x();
+      smp.m_b = s.m_b;
+      smp.delta_r = s.delta_r;
       const Eigen::Vector3d v_rel = s.attitude * (s.v - s.attitude.toRotationMatrix().transpose() *
                                                             plant_.environment().current(s.position.z()));
       smp.xi = std::atan2(-v_rel.z(), std::hypot(v_rel.x(), v_rel.y()));
