@@ -84,7 +84,8 @@ def synthetic_events(duration=120.0, rate=10.0):
             out.append((utime, "GLIDER_PRESSURE", p.encode()))
         if k % 5 == 0:
             m = mission_status_t()
-            m.utime, m.mode, m.mode_name, m.target_depth = utime, 1 if diving else 2, "descend" if diving else "climb", 20.0
+            m.utime, m.target_depth = utime, 20.0
+            m.mode, m.mode_name = (1, "descend") if diving else (2, "climb")
             out.append((utime, "GLIDER_MISSION", m.encode()))
         if k % int(rate) == 0:
             loop = loop_stats_t()
@@ -191,7 +192,8 @@ def test_missing_channels_skip_their_figures(tmp_path):
     events = [e for e in synthetic_events(duration=30.0) if e[1] == "GLIDER_PRESSURE"]
     path = tmp_path / "pressure_only.lcmlog"
     write_log(path, events)
-    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True, timeout=300)
+    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True,
+                       timeout=300)
     assert r.returncode == 0, r.stderr
     assert {pathlib.Path(p).name for p in r.stdout.split()} == {"position.png", "path.png"}
     assert "skipped estimate_error.png" in r.stderr
@@ -201,11 +203,13 @@ def test_missing_channels_skip_their_figures(tmp_path):
 def test_log_without_glider_messages_is_bad_input(tmp_path):
     path = tmp_path / "empty.lcmlog"
     write_log(path, [(T0, "SOMETHING_ELSE", b"x")])
-    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True, timeout=300)
+    r = subprocess.run([sys.executable, str(PLOT_LOG), str(path)], capture_output=True, text=True,
+                       timeout=300)
     assert r.returncode == 2
     assert "no glider message" in r.stderr and str(path) in r.stderr
 
 
+@pytest.mark.skipif(sys.prefix == sys.base_prefix, reason="tools/glider needs the project venv (GLIDER_VENV)")
 def test_glider_plot_takes_a_log_folder_or_a_csv(tmp_path):
     run = tmp_path / "run"
     run.mkdir()
@@ -214,7 +218,7 @@ def test_glider_plot_takes_a_log_folder_or_a_csv(tmp_path):
     cols = "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,rp1,rp2,rp3,m_b,delta_r"
     rows = [",".join(str(v) for v in [0.1 * k, 0.05 * k, 0, 0.02 * k] + [0.0] * 14) for k in range(50)]
     csv.write_text(cols + "\n" + "\n".join(rows) + "\n")
-    env = {**os.environ, "GLIDER_VENV": str(pathlib.Path(sys.executable).parents[1]),
+    env = {**os.environ, "GLIDER_VENV": sys.prefix,
            "GLIDER_BUILD_DIR": str(BUILD)}
     r = subprocess.run([str(ROOT / "tools" / "glider"), "plot", str(run)], capture_output=True, text=True,
                        env=env, timeout=300)
