@@ -12,7 +12,7 @@ sensors:
   imu_address: 0x68
   imu_rate_hz: 100
   imu_mounting_deg: {roll: 0, pitch: 0, yaw: 0}
-  water_density: 1025
+  water_density: 1030   # the UPPGlider file's nominal density, which the HIL sea has
 telemetry:
   lcm_url: "udpm://239.255.76.67:7667?ttl=0"
   estimate_rate_hz: 10
@@ -26,5 +26,7 @@ security:
   counter_file: ../../runs/command.counter
 hil:
   seed: 1
-  current_ne: [0.05, 0.05]
+  # No current by default: the plant's added-mass terms take the inertial velocity, not the
+  # velocity through the water, and turn the vehicle into a current (docs/runtime.md, not done).
+  current_ne: [0.0, 0.0]
   plant_dt_s: 0.01

@@ -176,6 +176,10 @@ RuntimeConfig parse_runtime_config(const std::string& text, const std::string& f
       throw ConfigError(e.what());
     }
   }
+  // One sea for the whole runtime unless the estimator's section says otherwise.
+  const YAML::Node est = top.section("estimator");
+  if (!(est.IsMap() && (est["water_density"].IsDefined() || est["density_profile"].IsDefined())))
+    c.estimator.water_density = c.sensors.water_density;
   try {
     c.estimator.validate();
   } catch (const std::invalid_argument& e) {

@@ -41,6 +41,23 @@ drivers::Ms5837EmulatorConfig ms_config(std::uint64_t seed) {
 drivers::SimActuatorNodesConfig nodes_config(const model::VehicleParams& v) {
   drivers::SimActuatorNodesConfig c;
   drivers::apply_limits(actuator_limits_from_vehicle(v), c);
+  // The emulated pump follows the vehicle file's pump curve: the rate falls linearly with depth to
+  // rate_at_max_depth at max_depth (model/vehicle_params.h, BallastPump), and the motor may draw
+  // what pumping at the rated depth takes (with 30 % margin) before its overcurrent trip;
+  // otherwise a pump the vehicle file rates for 100 m would trip at 50 m.
+  const double rho = v.nominal_density;
+  const double q0 = v.pump.rate_surface / rho;
+  const double q_max = v.pump.rate_at_max_depth / rho;
+  const double p_max = rho * 9.81 * v.pump.max_depth;
+  if (q_max > 0.0 && q_max < q0 && p_max > 0.0) c.pump.stall_pressure = p_max / (1.0 - q_max / q0);
+  double i_max = c.ballast_pump.moving_current;
+  for (int k = 0; k <= 20; ++k) {  // the current's largest value over the rated depths
+    const double p = p_max * k / 20.0;
+    const double q = q0 * std::max(1.0 - p / c.pump.stall_pressure, 0.0);
+    i_max = std::max(i_max, c.ballast_pump.moving_current + p * q / (c.pump.efficiency * c.pump.bus_voltage));
+  }
+  c.ballast_pump.overcurrent_limit = std::max(c.ballast_pump.overcurrent_limit, 1.3 * i_max);
+  c.ballast_pump.stall_current = std::max(c.ballast_pump.stall_current, 1.2 * i_max);
   return c;
 }
 

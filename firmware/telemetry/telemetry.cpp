@@ -38,6 +38,14 @@ const char* mode_name(controller::MissionMode m) {
 
 std::int64_t period_us(double rate_hz) { return static_cast<std::int64_t>(std::llround(1e6 / rate_hz)); }
 
+// Decimation on a fixed schedule: due when a period has passed since the last slot, which then
+// moves on by one period (not to t, or the tick's jitter would stretch every interval).
+bool due(std::int64_t t, std::int64_t& last, std::int64_t period) {
+  if (t - last < period) return false;
+  last = t - last >= 2 * period ? t : last + period;
+  return true;
+}
+
 std::int64_t wall_now_us() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
              std::chrono::system_clock::now().time_since_epoch())
@@ -180,8 +188,7 @@ void Telemetry::handle_record(const TickRecord& r) {
   const auto& est = r.out.estimate;
   const auto& nh = r.out.nav_health;
 
-  if (t - last_sensor_us_ >= period_us(config_.telemetry.sensor_rate_hz)) {
-    last_sensor_us_ = t;
+  if (due(t, last_sensor_us_, period_us(config_.telemetry.sensor_rate_hz))) {
     glider_msgs::imu_t imu{};
     imu.utime = r.in.imu.utime;
     for (int i = 0; i < 3; ++i) {
@@ -238,8 +245,7 @@ void Telemetry::handle_record(const TickRecord& r) {
     }
   }
 
-  if (t - last_estimate_us_ >= period_us(config_.telemetry.estimate_rate_hz)) {
-    last_estimate_us_ = t;
+  if (due(t, last_estimate_us_, period_us(config_.telemetry.estimate_rate_hz))) {
     glider_msgs::estimate_t e{};
     e.utime = est.utime;
     for (int i = 0; i < 3; ++i) {
