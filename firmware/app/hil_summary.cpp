@@ -6,25 +6,13 @@
 
 namespace glider::firmware {
 namespace {
-const char* mode_text(controller::MissionMode m) {
-  using M = controller::MissionMode;
-  switch (m) {
-    case M::kIdle: return "idle";
-    case M::kDescend: return "descend";
-    case M::kClimb: return "climb";
-    case M::kSurface: return "surface";
-    case M::kComplete: return "complete";
-    case M::kAbort: return "ABORT";
-  }
-  return "?";
-}
 }  // namespace
 
 void HilSummary::add(const TickRecord& r) {
   t_ = static_cast<double>(r.in.utime) * 1e-6;
   if (t0_ < 0.0) t0_ = t_;
   yos_ = r.out.control.mission.yo;
-  mode_ = mode_text(r.out.control.mission.mode);
+  mode_ = mission_mode_name(r.out.control.mission.mode);
   for (int i = 0; i < r.out.control.n_events; ++i) {
     const auto& e = r.out.control.events[static_cast<std::size_t>(i)];
     char line[200];

@@ -10,6 +10,20 @@
 
 namespace glider::firmware {
 
+// The mission mode's name, as telemetry and the HIL summary print it.
+inline const char* mission_mode_name(controller::MissionMode m) {
+  using M = controller::MissionMode;
+  switch (m) {
+    case M::kIdle: return "idle";
+    case M::kDescend: return "descend";
+    case M::kClimb: return "climb";
+    case M::kSurface: return "surface";
+    case M::kComplete: return "complete";
+    case M::kAbort: return "abort";
+  }
+  return "?";
+}
+
 enum ActuatorIndex : int { kMovingMass = 0, kBallastPump = 1, kRudder = 2, kActuatorCount = 3 };
 
 struct CoreInputs {

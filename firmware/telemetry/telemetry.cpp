@@ -23,18 +23,6 @@
 namespace glider::firmware {
 namespace {
 
-const char* mode_name(controller::MissionMode m) {
-  using M = controller::MissionMode;
-  switch (m) {
-    case M::kIdle: return "idle";
-    case M::kDescend: return "descend";
-    case M::kClimb: return "climb";
-    case M::kSurface: return "surface";
-    case M::kComplete: return "complete";
-    case M::kAbort: return "abort";
-  }
-  return "?";
-}
 
 std::int64_t period_us(double rate_hz) { return static_cast<std::int64_t>(std::llround(1e6 / rate_hz)); }
 
@@ -276,7 +264,7 @@ void Telemetry::handle_record(const TickRecord& r) {
     const auto& ms = ctl.mission;
     m.utime = t;
     m.mode = static_cast<std::int32_t>(ms.mode);
-    m.mode_name = mode_name(ms.mode);
+    m.mode_name = mission_mode_name(ms.mode);
     m.leg = ms.leg;
     m.yo = ms.yo;
     m.target_depth = ms.target_depth;
