@@ -323,7 +323,8 @@ ControllerOutput Autopilot::step(const ControllerInput& in) {
     mode_ = MissionMode::kIdle;  // cleared: wait for a new start
     reset_flight();
   } else if (mode_ == MissionMode::kIdle && !mission_.legs.empty() &&
-             (in.command.kind == OperatorCommandKind::kStartMission || (mission_.autostart && !started_once_))) {
+             (in.command.kind == OperatorCommandKind::kStartMission ||
+              (mission_.autostart && !started_once_ && in.nav.valid && in.nav.healthy))) {
     start(in.utime);
     enter_descend(in);
   }

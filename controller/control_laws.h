@@ -40,7 +40,7 @@ class PitchControl {
 // flips in climbs on the UPPGlider): delta = (r_d + I + k_d (r_d - psi_dot)) / b, rate-limited,
 // clamped to the rudder limit, the integral frozen while the command saturates (anti-windup).
 // In an inflection (|theta| small or its sign against the depth rate) the rudder is centred and the
-// integral held: the sign of b is not known there.
+// integral held: the sign of b is not known there. Near +-pi the turn keeps its direction.
 class HeadingControl {
  public:
   struct Gains {
@@ -54,7 +54,7 @@ class HeadingControl {
     double error_deadband = 0.0087;  // rad: inside it (and turning slowly) the integral rests
     // Where the turn comes from the bank, against the rudder's own yaw moment (UPPGlider climbs),
     // the response starts the wrong way (non-minimum phase): a slower loop without rate damping.
-    // The integral is held there (it learns in the dives).
+    // The integral (a turn-rate bias learnt in the dives) is neither updated nor applied there.
     double time_constant_reversed = 150.0;  // s
     double k_d_reversed = 0.0;
   };

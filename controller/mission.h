@@ -100,7 +100,7 @@ struct Mission {
   std::string file;
   bool has_origin = false;
   model::GeoOrigin origin;
-  bool autostart = false;
+  bool autostart = false;          // start once the estimate is valid and healthy (no command)
   bool current_correction = true;  // steer against NavState::current_ne toward waypoints
   double waypoint_radius = 10.0;   // m
   std::vector<Leg> legs;

@@ -17,6 +17,10 @@ TEST(ShippedMissions, DemoStartsByItselfAndSurfacesWithin30Minutes) {
   const model::VehicleParams p = sim::vehicle("uppglider");
   const Mission m = load_mission_file(sim::mission_path("demo"), p);
   sim::ClosedLoop cl(p, m);  // no start command: autostart
+  // The estimator initialises for the first 20 s: the mission waits for it.
+  cl.input_hook = [](double t, ControllerInput& in) { in.nav.valid = in.nav.healthy = t >= 20.0; };
+  ASSERT_TRUE(cl.run(19.9));
+  EXPECT_EQ(cl.last.out.mission.mode, MissionMode::kIdle);
   ASSERT_TRUE(cl.run(1800.0, [](const sim::Sample& s) { return s.out.mission.mode == MissionMode::kComplete; }));
   double max_depth = 0.0;
   for (const sim::Sample& s : cl.samples) max_depth = std::max(max_depth, s.position.z());
@@ -24,6 +28,7 @@ TEST(ShippedMissions, DemoStartsByItselfAndSurfacesWithin30Minutes) {
               max_depth, cl.last.out.mission.pump_volume_moved);
   EXPECT_EQ(cl.last.out.mission.mode, MissionMode::kComplete);
   EXPECT_LT(cl.last.t, 1800.0);
+  EXPECT_NEAR(cl.last.t - cl.last.out.mission.elapsed, 20.0, 0.11);  // started when the estimate was
   EXPECT_EQ(cl.last.out.mission.yo, 3);
   EXPECT_NEAR(max_depth, 30.0, 2.0);
   EXPECT_LT(cl.last.position.z(), 1.0);
