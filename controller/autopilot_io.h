@@ -83,6 +83,9 @@ struct ActuatorSetpoints {
   double m_b = 0.0;      // kg (> 0 heavy)
   double delta_r = 0.0;  // rad
   bool emergency_surface = false;  // send the CAN emergency broadcast (all nodes to their safe state)
+  // With emergency_surface: the power node also fires the drop-weight release. The last resort
+  // when the pump cannot make the vehicle buoyant.
+  bool drop_weight = false;
 };
 
 enum class MissionMode : std::int32_t {

@@ -183,6 +183,8 @@ ActuatorSetpoints Supervisor::abort_setpoints(const ActuatorsFeedback& fb) const
   sp.r_p1 = held(fb.moving_mass, p.moving_mass.r_p1_min, p.moving_mass.r_p1_max, p.moving_mass.r_p1_min);
   sp.delta_r = 0.0;
   sp.emergency_surface = true;
+  // A dead pump leaves the vehicle as heavy as it was: only the drop weight brings it up then.
+  sp.drop_weight = !fb.ballast_pump.ok;
   return sp;
 }
 

@@ -120,7 +120,7 @@ void VehicleIo::apply(const controller::ActuatorSetpoints& sp) {
   if (sp.emergency_surface) {
     // A few broadcasts (a lost frame must not matter), then the nodes hold their latched state.
     if (emergency_repeats_ < 5) {
-      emergency_.send(false);
+      emergency_.send(sp.drop_weight);
       ++emergency_repeats_;
     }
     emergency_sent_ = true;
