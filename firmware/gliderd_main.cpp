@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 30.0 * 86400.0));
   app.add_option("--linger", opt.linger_after_end_s, "HIL: seconds to keep running after the mission ends")
       ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--faults", opt.faults_file, "HIL: a fault scenario (YAML) to inject")->check(CLI::ExistingFile);
   app.add_flag("--progress", opt.progress, "one-line progress on stderr");
   app.add_flag("--quiet", opt.quiet, "no summary");
   app.add_flag("--check-config", check, "check the config, vehicle and mission files, then exit");

@@ -57,7 +57,8 @@ void PowerNodeEmulator::set_leak(int probe, bool wet) {
 }
 
 double PowerNodeEmulator::terminal_voltage() const {
-  return config_.cells_series * li_ion_cell_ocv(soc()) - load_current_ * config_.internal_resistance;
+  return config_.cells_series * li_ion_cell_ocv(soc()) - load_current_ * config_.internal_resistance -
+         sag_volts_;
 }
 
 void PowerNodeEmulator::integrate_to(std::int64_t t_us) {

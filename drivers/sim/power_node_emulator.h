@@ -45,6 +45,8 @@ class PowerNodeEmulator {
   void set_leak(int probe, bool wet);
   void set_overtemperature(bool hot) { overtemperature_ = hot; }
   void set_silent(bool silent) { silent_ = silent; }
+  // Fault: the terminal voltage sags by this much [V] (a weak cell, a cold pack); 0 clears it.
+  void set_voltage_sag(double volts) { sag_volts_ = volts; }
 
   // Truth outputs.
   double terminal_voltage() const;
@@ -67,6 +69,7 @@ class PowerNodeEmulator {
   std::uint8_t leak_bits_ = 0;
   bool overtemperature_ = false;
   bool silent_ = false;
+  double sag_volts_ = 0.0;
   bool drop_weight_released_ = false;
   bool emergency_ = false;
   std::uint8_t fault_bits_ = 0;

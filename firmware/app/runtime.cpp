@@ -115,6 +115,12 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
   if (!options_.lockstep)
     watchdog_ = std::make_unique<LoopWatchdog>(*watchdog_port_,
                                                static_cast<std::int64_t>(config_.loop.watchdog_timeout_s * 1e6));
+  if (!options_.faults_file.empty()) {
+    if (!world_) throw ConfigError(options_.faults_file + ": fault scenarios need HIL mode");
+    faults_ = std::make_unique<FaultInjector>(load_fault_plan(options_.faults_file, options_.lockstep), *world_,
+                                              config_, start_us_);
+    world_->set_fault_injector(faults_.get());
+  }
 }
 
 Runtime::~Runtime() {

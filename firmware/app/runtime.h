@@ -14,6 +14,7 @@
 #include "firmware/app/watchdog.h"
 #include "firmware/config/runtime_config.h"
 #include "firmware/core/tick_core.h"
+#include "firmware/hil/fault_injector.h"
 #include "firmware/hil/hil_world.h"
 #include "firmware/io/vehicle_io.h"
 #include "firmware/telemetry/telemetry.h"
@@ -26,6 +27,7 @@ struct RuntimeOptions {
   double linger_after_end_s = 30.0;  // HIL: keep running this long after complete/abort at the surface
   bool progress = false;             // one-line progress on stderr
   bool quiet = false;                // no summary on stdout
+  std::string faults_file;           // HIL only: a fault scenario (firmware/hil/fault_plan.h)
 };
 
 // A mission loaded and checked against the vehicle, with its text for the log.
@@ -91,6 +93,7 @@ class Runtime {
   std::int64_t end_seen_us_ = -1;
   bool begun_ = false;
   bool ended_ = false;
+  std::unique_ptr<FaultInjector> faults_;  // HIL with --faults; world_ runs it
 };
 
 }  // namespace glider::firmware

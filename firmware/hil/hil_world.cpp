@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "firmware/hil/fault_injector.h"
 #include "firmware/io/vehicle_io.h"
 
 namespace glider::firmware {
@@ -82,12 +83,12 @@ HilWorld::HilWorld(drivers::Clock& clock, const model::VehicleParams& vehicle, c
 void HilWorld::feed_sensors() {
   const model::SensorTruth t = plant_.truth();
   drivers::ImuTruth imu;
-  imu.angular_rate_rad_s = mounting_.to_chip(arr(t.angular_rate));
-  imu.specific_force_m_s2 = mounting_.to_chip(arr(t.specific_force));
-  imu.magnetic_field_t = mounting_.to_chip(arr(t.magnetic_field));
+  imu.angular_rate_rad_s = mounting_.to_chip(arr(t.angular_rate + offsets_.angular_rate_rad_s));
+  imu.specific_force_m_s2 = mounting_.to_chip(arr(t.specific_force + offsets_.specific_force_m_s2));
+  imu.magnetic_field_t = mounting_.to_chip(arr(t.magnetic_field + offsets_.magnetic_field_t));
   imu.temperature_degc = t.temperature + 5.0;  // the electronics run warmer than the water
   icm_.set_truth(imu);
-  ms_.set_truth(t.pressure, t.temperature);
+  ms_.set_truth(t.pressure + offsets_.pressure_pa, t.temperature);
 }
 
 void HilWorld::advance_to(std::int64_t t_us) {
@@ -98,6 +99,7 @@ void HilWorld::advance_to(std::int64_t t_us) {
                                          a.V_b * ballast_density_, a.delta_r);
     t_us_ += step_us;
   }
+  if (faults_) faults_->update(t_us_);
   feed_sensors();
   nodes_.update(plant_.truth().pressure);
 }

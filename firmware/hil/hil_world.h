@@ -18,6 +18,17 @@
 
 namespace glider::firmware {
 
+class FaultInjector;
+
+// Offsets added to the truth the sensor emulators are fed (fault injection: spikes, a magnet near
+// the compass). Body axes, SI; zero when no fault is active.
+struct HilSensorOffsets {
+  double pressure_pa = 0.0;
+  Eigen::Vector3d angular_rate_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d specific_force_m_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d magnetic_field_t = Eigen::Vector3d::Zero();
+};
+
 struct HilGpsFix {
   bool valid = false;
   estimator::GpsMeasurement fix;
@@ -32,6 +43,9 @@ class HilWorld {
   drivers::CanBus& can_host() { return nodes_.host_port(); }
   drivers::SimActuatorNodes& nodes() { return nodes_; }
   drivers::I2cSimBus& i2c_sim() { return i2c_; }
+  // Fault injection: the truth offsets, and an injector advance_to() runs (not owned; null: none).
+  HilSensorOffsets& sensor_offsets() { return offsets_; }
+  void set_fault_injector(FaultInjector* injector) { faults_ = injector; }
 
   // Steps the plant from its time to t_us (sensor clock base) with the mechanisms' true
   // positions, feeds the sensor emulators the new truth and runs the CAN nodes. Never throws.
@@ -61,6 +75,8 @@ class HilWorld {
   double gps_sigma_;
   std::mt19937_64 rng_;
   model::StepStatus status_ = model::StepStatus::kOk;
+  HilSensorOffsets offsets_;
+  FaultInjector* faults_ = nullptr;
 };
 
 }  // namespace glider::firmware

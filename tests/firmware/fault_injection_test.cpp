@@ -1,0 +1,146 @@
+// Fault scenarios (firmware/hil/fault_plan.h) are refused with file:line:key when bad, and the
+// injector's faults reach the real drivers: in lockstep HIL each fault the supervisor must catch
+// trips its own condition within that condition's persistence (controller/mission.h) plus the
+// sensor's or node's reporting latency, and starts the abort.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "firmware/app/runtime.h"
+#include "firmware/config/yaml_fields.h"
+#include "firmware/hil/fault_plan.h"
+#include "runtime_test_util.h"
+
+namespace glider::firmware {
+namespace {
+
+std::string refusal(const std::string& yaml, bool lockstep = true) {
+  try {
+    parse_fault_plan(yaml, "f.yaml", lockstep);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FaultPlan, ReadsEveryKindWithItsParameters) {
+  const FaultPlan p = parse_fault_plan(
+      "faults:\n"
+      "  - {kind: leak, at_s: 10, params: {probe: 1}}\n"
+      "  - {kind: i2c_nack_burst, at_s: 5.5, duration_s: 1, params: {device: imu, count: 7}}\n"
+      "  - {kind: actuator_stall, at_s: 20, params: {node: ballast_pump}}\n"
+      "  - {kind: battery_sag, at_s: 30, duration_s: 60, params: {volts: 4.5}}\n"
+      "  - {kind: forged_command, at_s: 40}\n",
+      "f.yaml", true);
+  ASSERT_EQ(p.faults.size(), 5u);
+  EXPECT_EQ(p.faults[0].kind, FaultKind::kLeak);
+  EXPECT_EQ(p.faults[0].count, 1);
+  EXPECT_EQ(p.faults[0].duration_s, 0.0);
+  EXPECT_EQ(p.faults[1].target, FaultTarget::kImu);
+  EXPECT_EQ(p.faults[1].count, 7);
+  EXPECT_DOUBLE_EQ(p.faults[1].at_s, 5.5);
+  EXPECT_EQ(p.faults[2].target, FaultTarget::kBallastPump);
+  EXPECT_DOUBLE_EQ(p.faults[3].value, 4.5);
+  EXPECT_EQ(p.faults[4].line, 6);
+  for (FaultKind k : all_fault_kinds()) EXPECT_STRNE(to_string(k), "?");
+}
+
+TEST(FaultPlan, RefusesBadScenariosNamingFileLineAndKey) {
+  EXPECT_EQ(refusal("faults:\n  - {kind: flood, at_s: 1}\n").rfind("f.yaml:2: faults[0].kind: unknown fault kind", 0),
+            0u) << refusal("faults:\n  - {kind: flood, at_s: 1}\n");
+  EXPECT_NE(refusal("faults:\n  - {kind: leak, at_s: -1}\n").find("f.yaml:2: faults[0].at_s: value -1 outside"),
+            std::string::npos);
+  EXPECT_NE(refusal("faults:\n  - {kind: leak, at_s: 1, params: {probe: 3}}\n").find("faults[0].params.probe"),
+            std::string::npos);
+  EXPECT_NE(refusal("faults:\n  - {kind: leak, at_s: 1, params: {volts: 3}}\n").find("params.volts: unknown key"),
+            std::string::npos);
+  EXPECT_NE(refusal("faults:\n  - {kind: leak}\n").find("faults[0].at_s: missing"), std::string::npos);
+  EXPECT_NE(refusal("faults:\n  - {kind: leak, at_s: 1, when: 2}\n").find("faults[0].when: unknown key"),
+            std::string::npos);
+  EXPECT_NE(refusal("faults: {kind: leak}\n").find("faults: must be a list"), std::string::npos);
+  EXPECT_NE(refusal("fault:\n  - {kind: leak, at_s: 1}\n").find("fault: unknown key"), std::string::npos);
+  EXPECT_NE(refusal("faults: [").find("f.yaml:1: not YAML"), std::string::npos);
+  EXPECT_NE(refusal("faults:\n  - {kind: actuator_stall, at_s: 1, params: {node: pump}}\n").find("'pump' is not one of"),
+            std::string::npos);
+  // A CPU hog has nothing to overrun in lockstep; at real time it is a fault like the others.
+  EXPECT_NE(refusal("faults:\n  - {kind: cpu_hog, at_s: 1}\n").find("needs real time"), std::string::npos);
+  EXPECT_EQ(refusal("faults:\n  - {kind: cpu_hog, at_s: 1}\n", false), "");
+}
+
+struct Outcome {
+  bool aborted = false;
+  controller::AbortCondition reason = controller::AbortCondition::kNone;
+  double abort_after_fault_s = -1.0;
+};
+
+// Flies the test mission in lockstep with one fault at t = 60 s (the vehicle is diving) and
+// returns the first abort.
+Outcome fly_with(const std::string& fault_yaml, double max_s = 120.0) {
+  const std::string dir = testing::temp_dir("fault");
+  const std::string plan = dir + "/faults.yaml";
+  std::ofstream(plan) << "faults:\n  - " << fault_yaml << "\n";
+  RuntimeOptions o;
+  o.lockstep = true;
+  o.quiet = true;
+  o.faults_file = plan;
+  Runtime rt(testing::hil_config(dir, testing::test_lcm_url(40)), o);
+  rt.begin();
+  Outcome out;
+  const int ticks = static_cast<int>(max_s * 50);
+  for (int i = 0; i < ticks && !out.aborted; ++i) {
+    rt.lockstep_tick();
+    const auto& c = rt.last_outputs().control;
+    if (c.aborted) {
+      out.aborted = true;
+      out.reason = c.abort_reason;
+      out.abort_after_fault_s = static_cast<double>(rt.ticks()) / 50.0 - 60.0;
+    }
+  }
+  rt.end();
+  return out;
+}
+
+TEST(FaultInjection, LeakAbortsWithinItsPersistence) {
+  const Outcome o = fly_with("{kind: leak, at_s: 60, params: {probe: 0}}");
+  ASSERT_TRUE(o.aborted);
+  EXPECT_EQ(o.reason, controller::AbortCondition::kLeak);
+  // leak_persistence 1 s + the power node's 10 Hz status.
+  EXPECT_GE(o.abort_after_fault_s, 1.0);
+  EXPECT_LE(o.abort_after_fault_s, 1.0 + 0.1 + 0.1);
+}
+
+TEST(FaultInjection, PressureSensorThatStopsAbortsAsStale) {
+  const Outcome o = fly_with("{kind: pressure_stop, at_s: 60}");
+  ASSERT_TRUE(o.aborted);
+  EXPECT_EQ(o.reason, controller::AbortCondition::kPressureStale);
+  // sensor_stale_persistence 5 s after the sample goes stale (0.25 s) and the driver gives up.
+  EXPECT_GE(o.abort_after_fault_s, 5.0);
+  EXPECT_LE(o.abort_after_fault_s, 5.0 + 1.5);
+}
+
+TEST(FaultInjection, BatterySagAbortsAsBatteryLow) {
+  // 16.6 V - 5 V is below the mission's 13 V.
+  const Outcome o = fly_with("{kind: battery_sag, at_s: 60, params: {volts: 5}}");
+  ASSERT_TRUE(o.aborted);
+  EXPECT_EQ(o.reason, controller::AbortCondition::kBatteryLow);
+  EXPECT_GE(o.abort_after_fault_s, 10.0);
+  EXPECT_LE(o.abort_after_fault_s, 10.0 + 0.3);
+}
+
+TEST(FaultInjection, SilentActuatorAbortsAsActuatorFault) {
+  const Outcome o = fly_with("{kind: actuator_silent, at_s: 60, params: {node: rudder}}");
+  ASSERT_TRUE(o.aborted);
+  EXPECT_EQ(o.reason, controller::AbortCondition::kActuatorFault);
+  EXPECT_GE(o.abort_after_fault_s, 5.0);
+  EXPECT_LE(o.abort_after_fault_s, 5.0 + 1.5);
+}
+
+TEST(FaultInjection, ShortNackBurstIsRiddenOut) {
+  const Outcome o = fly_with("{kind: i2c_nack_burst, at_s: 60, duration_s: 1, params: {device: pressure, count: 5}}",
+                             90.0);
+  EXPECT_FALSE(o.aborted) << controller::to_string(o.reason);
+}
+
+}  // namespace
+}  // namespace glider::firmware
