@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission_file, "mission file (overrides the config's)")->check(CLI::ExistingFile);
   app.add_option("--duration", opt.duration_s, "stop after this many seconds (0: at the mission's end)")
       ->check(CLI::Range(0.0, 30.0 * 86400.0));
+  app.add_option("--max-duration", opt.max_duration_s,
+                 "stop after this many seconds even if the mission has not ended (0: no cap)")
+      ->check(CLI::Range(0.0, 30.0 * 86400.0));
   app.add_option("--linger", opt.linger_after_end_s, "HIL: seconds to keep running after the mission ends")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--faults", opt.faults_file, "HIL: a fault scenario (YAML) to inject")->check(CLI::ExistingFile);

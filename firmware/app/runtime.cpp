@@ -216,6 +216,8 @@ bool Runtime::finished() const {
   if (g_stop.load(std::memory_order_relaxed)) return true;
   const std::int64_t elapsed = static_cast<std::int64_t>(tick_) * period_us_;
   if (options_.duration_s > 0.0 && elapsed >= static_cast<std::int64_t>(options_.duration_s * 1e6)) return true;
+  if (options_.max_duration_s > 0.0 && elapsed >= static_cast<std::int64_t>(options_.max_duration_s * 1e6))
+    return true;
   return false;
 }
 

@@ -28,6 +28,7 @@ struct RuntimeOptions {
   bool progress = false;             // one-line progress on stderr
   bool quiet = false;                // no summary on stdout
   std::string faults_file;           // HIL only: a fault scenario (firmware/hil/fault_plan.h)
+  double max_duration_s = 0.0;       // > 0: stop here even if the mission has not ended (a campaign's cap)
 };
 
 // A mission loaded and checked against the vehicle, with its text for the log.

@@ -63,6 +63,7 @@ FaultInjector::FaultInjector(FaultPlan plan, HilWorld& world, const RuntimeConfi
     }
     buf_.resize(4096);
     replay_.reserve(4096);
+    pending_.reserve(4 * plan_.faults.size());
   }
 }
 
@@ -89,10 +90,27 @@ void FaultInjector::update(std::int64_t t_us) {
     if (s.applied && !s.removed) while_active(i, t_us);
   }
   if (offsets_changed) refresh_offsets();
-  if (replay_at_us_ >= 0 && t_us >= replay_at_us_ && lcm_) {
-    replay_at_us_ = -1;
-    lcm_->publish("GLIDER_COMMAND", replay_.data(), static_cast<unsigned int>(replay_.size()));
-    std::fprintf(stderr, "gliderd: fault replayed_command resent utime=%" PRId64 "\n", t_us);
+  if (!pending_.empty()) send_due(t_us);
+}
+
+void FaultInjector::send_due(std::int64_t t_us) {
+  for (std::size_t k = 0; k < pending_.size();) {
+    const PendingSend p = pending_[k];
+    if (t_us < p.due_us) {
+      ++k;
+      continue;
+    }
+    pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(k));
+    const Fault& f = plan_.faults[p.fault];
+    if (p.resend) {
+      lcm_->publish("GLIDER_COMMAND", replay_.data(), static_cast<unsigned int>(replay_.size()));
+    } else if (f.kind == FaultKind::kForgedCommand) {
+      publish_command(static_cast<std::int32_t>(CommandCode::kAbort), 0, false);
+    } else if (f.kind == FaultKind::kWallClockJump) {
+      publish_command(static_cast<std::int32_t>(CommandCode::kClearAbort), -to_us(f.value), true);
+    }
+    std::fprintf(stderr, "gliderd: fault %zu %s %s utime=%" PRId64 "\n", p.fault, to_string(f.kind),
+                 p.resend ? "resent" : "sent again", t_us);
   }
 }
 
@@ -164,18 +182,24 @@ void FaultInjector::apply(std::size_t i, bool on, std::int64_t t_us) {
     case FaultKind::kBatterySag: world_.nodes().power().set_voltage_sag(on ? f.value : 0.0); break;
     case FaultKind::kMalformedCommand: break;  // while_active()
     case FaultKind::kForgedCommand:
-      if (on) publish_command(static_cast<std::int32_t>(CommandCode::kAbort), 0, false);
+      if (on) {
+        publish_command(static_cast<std::int32_t>(CommandCode::kAbort), 0, false);
+        for (int k = 1; k <= 2; ++k) pending_.push_back({t_us + k * 500000, i, false});
+      }
       break;
     case FaultKind::kReplayedCommand:
       if (on) {
         publish_command(static_cast<std::int32_t>(CommandCode::kClearAbort), 0, true);
-        replay_at_us_ = t_us + 1000000;
+        for (int k = 1; k <= 3; ++k) pending_.push_back({t_us + 500000 + k * 500000, i, true});
       }
       break;
     case FaultKind::kWallClockJump:
       // The vehicle's wall clock is off by jump_s: the same as an operator's command whose time is
       // off by -jump_s. The loop runs on CLOCK_MONOTONIC (or simulated time) and does not see it.
-      if (on) publish_command(static_cast<std::int32_t>(CommandCode::kClearAbort), -to_us(f.value), true);
+      if (on) {
+        publish_command(static_cast<std::int32_t>(CommandCode::kClearAbort), -to_us(f.value), true);
+        for (int k = 1; k <= 2; ++k) pending_.push_back({t_us + k * 500000, i, false});
+      }
       break;
     case FaultKind::kCpuHog:
       if (on) {

@@ -51,6 +51,7 @@ class FaultInjector {
   void while_active(std::size_t i, std::int64_t t_us);
   void refresh_offsets();
   void publish_command(std::int32_t code, std::int64_t utime_offset_us, bool good_key);
+  void send_due(std::int64_t t_us);
   void start_hog(int threads);
   void stop_hog();
 
@@ -64,7 +65,14 @@ class FaultInjector {
   std::unique_ptr<lcm::LCM> lcm_;
   std::vector<std::uint8_t> buf_;      // encoded command (sized at construction)
   std::vector<std::uint8_t> replay_;   // the bytes of the last valid command, for a replay
-  std::int64_t replay_at_us_ = -1;
+  // Sends to come: the command faults repeat theirs (a UDP datagram may be lost on a busy host,
+  // the runtime's own telemetry included); the replay resends the bytes of the original.
+  struct PendingSend {
+    std::int64_t due_us = 0;
+    std::size_t fault = 0;
+    bool resend = false;  // replay_ as is, else a fresh message of the fault's kind
+  };
+  std::vector<PendingSend> pending_;
   std::uint64_t noise_ = 0x243F6A8885A308D3ULL;  // xorshift state for malformed bytes
   std::atomic<bool> hog_stop_{false};
   std::vector<std::thread> hog_;

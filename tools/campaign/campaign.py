@@ -102,6 +102,8 @@ def run_mission(spec, opts):
            "--linger", str(opts["linger"])]
     if opts["duration"] > 0:
         cmd += ["--duration", str(opts["duration"])]
+    if opts["max_sim_s"] > 0:
+        cmd += ["--max-duration", str(opts["max_sim_s"])]
     row = {"mission": spec["name"], "kind": spec["kind"], "expected": spec["expected"],
            "at_s": spec["fault"]["at_s"], "duration_s": spec["fault"]["duration_s"],
            "params": yaml.safe_dump(spec["fault"].get("params", {}), default_flow_style=True).strip(),
@@ -130,6 +132,8 @@ def run_mission(spec, opts):
     m = re.search(r"simulated time\s+([0-9.]+) s", stdout)
     run_seconds = float(m.group(1)) if m else None
     row["run_s"] = run_seconds
+    # The cap: the mission could not end (e.g. a vehicle that cannot surface) in max_sim_s.
+    row["capped"] = bool(run_seconds is not None and opts["max_sim_s"] > 0 and run_seconds >= opts["max_sim_s"] - 0.05)
     log = analyse.read_log(str(out))
     row.update(analyse.judge(spec["kind"], spec["expected"], fault_utime, log, run_seconds))
     row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
@@ -174,6 +178,7 @@ def summarise(df):
         "runs": g.size(),
         "crash": g["crashed"].sum(),
         "hang": g["hung"].sum(),
+        "capped": g["capped"].sum(),
         "abort_exp": g["expected"].apply(lambda s: int((s == "abort").sum())),
         "abort_taken": g["abort_taken"].sum(),
         "detect_med_s": g["detect_s"].apply(fmed),
@@ -183,7 +188,7 @@ def summarise(df):
         "log_ok": g["log_complete"].sum(),
         "as_expected": g["as_expected"].sum(),
     })
-    for c in ("crash", "hang", "abort_taken", "surfaced", "log_ok", "as_expected"):
+    for c in ("crash", "hang", "capped", "abort_taken", "surfaced", "log_ok", "as_expected"):
         t[c] = t[c].astype(int)
     return t
 
@@ -214,6 +219,8 @@ def plot(df, path):
     a2.set_yticks(list(y), kinds)
     a2.invert_yaxis()
     a2.set_xscale("symlog", linthresh=1.0)
+    tmax = pd.to_numeric(df["abort_s"], errors="coerce").max()
+    a2.set_xlim(0.0, max(20.0, 1.5 * tmax) if tmax == tmax else 20.0)
     a2.set_xlabel("time from fault [s]")
     a2.legend(loc="lower right")
     fig.suptitle(f"HIL fault campaign: {len(df)} missions")
@@ -237,6 +244,8 @@ def parse_args(argv):
     ap.add_argument("--out", default=str(ROOT / "runs" / "campaign"))
     ap.add_argument("--timeout", type=float, default=180.0, help="per mission, wall seconds: longer is a hang")
     ap.add_argument("--duration", type=float, default=0.0, help="cap each mission (simulated s; 0: to its end)")
+    ap.add_argument("--max-sim-s", type=float, default=2400.0,
+                    help="stop a mission that has not ended after this many simulated s (0: no cap)")
     ap.add_argument("--linger", type=float, default=10.0, help="simulated s gliderd runs on after the end")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--threads", dest="processes", action="store_false",
@@ -273,7 +282,7 @@ def run_campaign(a):
     out.mkdir(parents=True, exist_ok=True)
     opts = {"gliderd": str(pathlib.Path(a.gliderd).resolve()), "config": str(pathlib.Path(a.config).resolve()),
             "mission": str(pathlib.Path(a.mission).resolve()), "key": make_key(out / "command.key"),
-            "out": str(out), "timeout": a.timeout, "duration": a.duration, "linger": a.linger,
+            "out": str(out), "timeout": a.timeout, "duration": a.duration, "max_sim_s": a.max_sim_s, "linger": a.linger,
             "lcm_port_base": a.lcm_port_base, "keep": a.keep,
             "gen_python": str(build_dir() / "gen" / "python")}
     specs = plan_missions(a.kinds, a.missions, a.seed, a.t_min, a.t_max)
