@@ -184,13 +184,13 @@ void FaultInjector::apply(std::size_t i, bool on, std::int64_t t_us) {
     case FaultKind::kForgedCommand:
       if (on) {
         publish_command(static_cast<std::int32_t>(CommandCode::kAbort), 0, false);
-        for (int k = 1; k <= 2; ++k) pending_.push_back({t_us + k * 500000, i, false});
+        for (int k = 1; k <= 2; ++k) pending_.push_back({t_us + k * 2000000, i, false});
       }
       break;
     case FaultKind::kReplayedCommand:
       if (on) {
         publish_command(static_cast<std::int32_t>(CommandCode::kClearAbort), 0, true);
-        for (int k = 1; k <= 3; ++k) pending_.push_back({t_us + 500000 + k * 500000, i, true});
+        for (int k = 1; k <= 3; ++k) pending_.push_back({t_us + k * 2000000, i, true});
       }
       break;
     case FaultKind::kWallClockJump:
@@ -198,7 +198,7 @@ void FaultInjector::apply(std::size_t i, bool on, std::int64_t t_us) {
       // off by -jump_s. The loop runs on CLOCK_MONOTONIC (or simulated time) and does not see it.
       if (on) {
         publish_command(static_cast<std::int32_t>(CommandCode::kClearAbort), -to_us(f.value), true);
-        for (int k = 1; k <= 2; ++k) pending_.push_back({t_us + k * 500000, i, false});
+        for (int k = 1; k <= 2; ++k) pending_.push_back({t_us + k * 2000000, i, false});
       }
       break;
     case FaultKind::kCpuHog:

@@ -82,7 +82,9 @@ def judge(kind, expected, fault_utime, log, run_seconds):
                            and abs(covered - run_seconds) <= 1.0)
     out["log_error"] = log["read_error"]
     # The command channel: what the vehicle answered.
-    acks = [a for a in log["acks"] if t0 is None or a[0] >= t0 - 1_000_000]
+    # Every answer counts: the campaign sends no other commands, and an answer's utime is the
+    # telemetry thread's newest tick, which in lockstep may lag the loop by its ring (1024 ticks).
+    acks = log["acks"]
     out["commands_accepted"] = sum(1 for a in acks if a[1])
     out["commands_refused"] = sum(1 for a in acks if not a[1])
     out["command_reasons"] = ";".join(sorted({a[2].split(":")[0] for a in acks}))[:200]
