@@ -15,6 +15,7 @@
 #include "firmware/app/watchdog.h"
 #include "firmware/config/runtime_config.h"
 #include "firmware/core/tick_core.h"
+#include "firmware/hil/fault_injector.h"
 #include "firmware/hil/hil_world.h"
 #include "firmware/io/vehicle_io.h"
 #include "firmware/telemetry/telemetry.h"
@@ -27,6 +28,8 @@ struct RuntimeOptions {
   double linger_after_end_s = 30.0;  // HIL: keep running this long after complete/abort at the surface
   bool progress = false;             // one-line progress on stderr
   bool quiet = false;                // no summary on stdout
+  std::string faults_file;           // HIL only: a fault scenario (firmware/hil/fault_plan.h)
+  double max_duration_s = 0.0;       // > 0: stop here even if the mission has not ended (a campaign's cap)
 };
 
 // A mission loaded and checked against the vehicle, with its text for the log.
@@ -103,6 +106,7 @@ class Runtime {
   std::int64_t end_seen_us_ = -1;
   bool begun_ = false;
   bool ended_ = false;
+  std::unique_ptr<FaultInjector> faults_;  // HIL with --faults; world_ runs it
 };
 
 }  // namespace glider::firmware
