@@ -106,7 +106,13 @@ void VehicleIo::gather(std::int64_t now_us, CoreInputs& in) {
   for (int i = 0; i < kActuatorCount; ++i) {
     in.actuator_position[i] = r[i]->position;
     in.actuator_valid[i] = r[i]->position_valid && !h[i].status_stale;
-    in.actuator_ok[i] = h[i].ok();
+    // A node latched in the emergency state that this runtime broadcast is doing what it was told:
+    // healthy, unless a fault has disabled its motor. (Counting it as failed made every abort trip
+    // an actuator fault 5 s later, and no abort could be cleared.)
+    const bool obeying = emergency_sent_ && h[i].state == drivers::proto::NodeState::kEmergency &&
+                         h[i].heard && !h[i].status_stale && !h[i].heartbeat_stale &&
+                         (h[i].faults & drivers::proto::kMotorDisablingFaults) == 0;
+    in.actuator_ok[i] = h[i].ok() || obeying;
   }
   in.actuator_position[kBallastPump] *= ballast_density_;  // V_b [m^3] -> m_b [kg]
 

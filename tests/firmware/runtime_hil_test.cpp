@@ -204,6 +204,11 @@ TEST(RuntimeHil, OperatorCommandsAreAuthenticatedOverUdpm) {
   // Only the authenticated abort reached the supervisor.
   EXPECT_TRUE(rt.last_outputs().control.aborted);
   EXPECT_EQ(rt.last_outputs().control.abort_reason, controller::AbortCondition::kOperatorAbort);
+  // The nodes latched in the emergency state the abort broadcast are obeying, not failed: no
+  // actuator fault follows the abort.
+  for (int i = 0; i < 50 * 60; ++i) rt.lockstep_tick();
+  for (const std::string& e : rt.summary().events())
+    EXPECT_EQ(e.find("actuator_fault"), std::string::npos) << e;
   rt.end();
 }
 
