@@ -335,7 +335,7 @@ VehicleParams parse_vehicle_yaml(const std::string& text) {
     const std::string frame = hy.text("rate_damping_frame");
     if (frame == "flow") k.rate_damping_frame = RateDampingFrame::kFlow;
     else if (frame == "body") k.rate_damping_frame = RateDampingFrame::kBody;
-    else throw VehicleFileError(hy.key_path("rate_damping_frame"), "out of range: must be flow or body");
+    else hy.fail("rate_damping_frame", "out of range: must be flow or body, got '" + frame + "'");
     hy.finish();
 
     top.finish();
