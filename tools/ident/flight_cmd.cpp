@@ -20,6 +20,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "commands.h"
+#include "tools/cli_range.h"
 #include "glider_msgs/actuators_t.hpp"
 #include "glider_msgs/estimate_t.hpp"
 #include "glider_msgs/pressure_t.hpp"
@@ -41,6 +42,10 @@ struct FlightOptions {
               col_ballast = "ballast_interp_cc", col_density = "density_insitu_kgm3",
               col_speed = "speed_through_water_dvl_mps", col_temperature = "temperature_degc",
               col_conductivity = "conductivity_spm";
+  // The optional columns named on the command line: a name that is not in the file is an error
+  // (a misspelt option must not fall back silently to the log without that column).
+  bool col_speed_given = false, col_density_given = false, col_temperature_given = false,
+       col_conductivity_given = false;
   std::string pitch_channel = "GLIDER_TRUTH";
   double rho0 = 1025.0;
   double fit_fraction = 0.5;
@@ -101,6 +106,14 @@ std::vector<double> density_from_table(const mi::CsvTable& t, const std::string&
 }
 
 mi::FlightSeries from_generic_csv(const mi::CsvTable& t, const FlightOptions& o, const std::string& what) {
+  const auto require_named = [&](bool given, const char* option, const std::string& col) {
+    if (given && !col.empty() && !t.has(col))
+      throw std::invalid_argument(std::string(option) + ": " + what + " has no column '" + col + "'");
+  };
+  require_named(o.col_speed_given, "--col-speed", o.col_speed);
+  require_named(o.col_density_given, "--col-density", o.col_density);
+  require_named(o.col_temperature_given, "--col-temperature", o.col_temperature);
+  require_named(o.col_conductivity_given, "--col-conductivity", o.col_conductivity);
   mi::FlightSeries s;
   s.time_s = t.at(o.col_time, what);
   if (!o.col_depth.empty()) {
@@ -352,6 +365,8 @@ void write_fragment(const std::string& path, const mi::FitReport& r, const Fligh
     << fmt::format("    w_bias_mps: {:.5f}\n", r.w_validation.bias)
     << fmt::format("    U_rms_mps: {:.5f}\n", r.U_validation.rms)
     << fmt::format("    U_bias_mps: {:.5f}\n", r.U_validation.bias);
+  f.close();  // checked to the end: a full disk shows at the flush
+  if (!f) throw std::runtime_error("error writing '" + path + "' (disk full?)");
 }
 
 // One row per sample. fit: in the fit part (0 with --params); validation: scored for w (the
@@ -368,6 +383,8 @@ void write_predictions(const std::string& path, const mi::FlightSeries& s, const
                      s.pitch_rad[i], d.w_meas[i], w_model[i], pr.U[i], s.speed_mps[i], pr.alpha[i],
                      fit_mask.empty() ? 0 : int(fit_mask[i]), int(sc.w_mask[i]), int(sc.dvl_mask[i]));
   }
+  f.close();  // checked to the end: a full disk shows at the flush
+  if (!f) throw std::runtime_error("error writing '" + path + "' (disk full?)");
 }
 
 mi::ScoreRules score_rules(const FlightOptions& o) {
@@ -560,7 +577,8 @@ void add_flight_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--col-speed", o->col_speed, "generic CSV: measured speed through water, m/s (validation)")
       ->capture_default_str();
-  cmd->add_option("--rho0", o->rho0, "density when the log has none, kg/m^3")->capture_default_str();
+  cmd->add_option("--rho0", o->rho0, "density when the log has none, kg/m^3")
+      ->check(glider::tools::finite_in(900.0, 1100.0, "kg/m^3"))->capture_default_str();
   auto* ff = cmd->add_option("--fit-fraction", o->fit_fraction,
                              "fit on this first fraction of the log (split moved to the next surfacing)")
                  ->capture_default_str();
@@ -570,16 +588,21 @@ void add_flight_command(CLI::App& app) {
   cmd->add_option("--fit", o->fit,
                   "comma-separated parameters to fit: C_D0,V_g,a_h,epsilon,pitch_scale,pitch_offset,V_air,alpha_T")
       ->capture_default_str();
-  cmd->add_option("--mass", o->mass, "vehicle mass, kg (fixed)")->capture_default_str();
+  cmd->add_option("--mass", o->mass, "vehicle mass, kg (fixed)")
+      ->check(glider::tools::finite_in(0.0, 1e5, "kg", true))->capture_default_str();
   cmd->add_option("--V-g", o->V_g, "initial vehicle volume, m^3 (default mass / mean density)");
   cmd->add_option("--C-D0", o->C_D0, "initial/fixed parasitic drag coefficient")->capture_default_str();
   cmd->add_option("--a-h", o->a_h, "initial/fixed hull lift slope, 1/rad")->capture_default_str();
   cmd->add_option("--epsilon", o->epsilon, "initial/fixed hull compressibility, 1/Pa")->capture_default_str();
-  cmd->add_option("--area", o->area, "wing reference area S, m^2")->capture_default_str();
-  cmd->add_option("--aspect-ratio", o->aspect_ratio, "wing aspect ratio")->capture_default_str();
+  cmd->add_option("--area", o->area, "wing reference area S, m^2")
+      ->check(glider::tools::finite_in(0.0, 10.0, "m^2", true))->capture_default_str();
+  cmd->add_option("--aspect-ratio", o->aspect_ratio, "wing aspect ratio")
+      ->check(glider::tools::finite_in(0.0, 100.0, "", true))->capture_default_str();
   cmd->add_option("--sweep-deg", o->sweep_deg, "wing sweep, deg")->capture_default_str();
-  cmd->add_option("--k1", o->k1, "added-mass fraction along the hull")->capture_default_str();
-  cmd->add_option("--k2", o->k2, "added-mass fraction across the hull")->capture_default_str();
+  cmd->add_option("--k1", o->k1, "added-mass fraction along the hull")
+      ->check(glider::tools::finite_in(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--k2", o->k2, "added-mass fraction across the hull")
+      ->check(glider::tools::finite_in(0.0, 1.0))->capture_default_str();
   cmd->add_option("--pitch-scale", o->pitch_scale, "pitch = scale * logged pitch + offset (initial/fixed)")
       ->capture_default_str();
   cmd->add_option("--pitch-offset", o->pitch_offset, "rad (initial/fixed)")->capture_default_str();
@@ -587,7 +610,8 @@ void add_flight_command(CLI::App& app) {
   cmd->add_option("--alpha-T", o->alpha_T, "hull thermal expansion, 1/K (initial/fixed; needs a temperature column)")
       ->capture_default_str();
   cmd->add_option("--T-ref", o->T_ref, "deg C at which the hull volume is V_g")->capture_default_str();
-  cmd->add_option("--huber", o->huber, "Huber loss threshold in robust sigmas (0: least squares)")->capture_default_str();
+  cmd->add_option("--huber", o->huber, "Huber loss threshold in robust sigmas (0: least squares)")
+      ->check(glider::tools::finite_in(0.0, 100.0))->capture_default_str();
   cmd->add_option("--speed-weight", o->speed_weight, "weight of logged speed (DVL) in the fit, 0: w only")
       ->capture_default_str();
   cmd->add_option("--fit-min-depth", o->fit_min_depth, "fit only deeper than this, m")->capture_default_str();
@@ -596,7 +620,7 @@ void add_flight_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--delay-search", o->delay_search,
                   "search the input delay in [-X, X] s (0.5 s steps; off when --input-delay is given)")
-      ->capture_default_str();
+      ->check(glider::tools::finite_in(0.0, 600.0, "s"))->capture_default_str();
   cmd->add_flag("--raw-w", o->raw_w, "compare the instantaneous model w with w_meas (no measurement operator)");
   cmd->add_option("--eval-max-depth", o->eval_max_depth, "score only shallower than this, m (default: no limit)");
   cmd->add_option("--dvl-min-speed", o->dvl_min_speed, "DVL quality rule: score logged speeds >= this, m/s")
@@ -618,6 +642,10 @@ void add_flight_command(CLI::App& app) {
     params->excludes(cmd->get_option(fit_only));
   cmd->callback([o, cmd] {
     o->input_delay_given = cmd->count("--input-delay") > 0;
+    o->col_speed_given = cmd->count("--col-speed") > 0;
+    o->col_density_given = cmd->count("--col-density") > 0;
+    o->col_temperature_given = cmd->count("--col-temperature") > 0;
+    o->col_conductivity_given = cmd->count("--col-conductivity") > 0;
     run(*o);
   });
 }
