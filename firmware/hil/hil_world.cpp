@@ -30,6 +30,10 @@ drivers::Icm20948EmulatorConfig icm_config(std::uint64_t seed) {
   std::mt19937_64 g(seed ^ 0x9E3779B97F4A7C15ULL);
   std::normal_distribution<double> n(0.0, 0.2 * 3.14159265358979323846 / 180.0);
   for (double& b : c.gyro_bias_rad_s) b = n(g);
+  // Magnetometer noise of about 2 LSB per axis (AK09916: 0.15 uT/LSB), as the estimator's own
+  // emulator tests use. With quantisation alone the field repeats exactly for seconds on a steady
+  // glide, the estimator takes the magnetometer for frozen, and the heading drifts on the gyro.
+  c.mag_noise_t = 0.3e-6;
   return c;
 }
 
