@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "drivers/gps/gpsd_source.h"
 #include "drivers/linux/i2c_linux_bus.h"
 #include "drivers/linux/socketcan_bus.h"
 #include "drivers/steady_clock.h"
@@ -105,8 +106,17 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
     i2c = linux_i2c_.get();
     can = linux_can_.get();
     watchdog_port_ = watchdog_can_.get();
+    if (config_.gps.source == "gpsd") {
+      try {
+        gps_ = std::make_unique<drivers::GpsdSource>(*clock_, drivers::GpsdConfig{config_.gps.host, config_.gps.port});
+      } catch (const std::exception& e) {
+        // A vehicle without GPS still flies and surfaces; it says so once.
+        std::fprintf(stderr, "gliderd: warning: GPS: %s: flying without fixes\n", e.what());
+      }
+    }
   }
   io_ = std::make_unique<VehicleIo>(*clock_, *i2c, *can, config_, vehicle_);
+  if (mission_.mission.has_origin) gps_input_ = GpsInput(mission_.mission.origin);
   core_ = std::make_unique<TickCore>(vehicle_, config_.estimator, mission_.mission, core_config(config_));
   start_us_ = clock_->now_us();
   telemetry_ = std::make_unique<Telemetry>(config_, vehicle_,
@@ -152,6 +162,12 @@ void Runtime::tick(std::int64_t now_us, double lateness_s) {
   in.operator_link_age_us = last_command_us_ < 0 ? -1 : now_us - last_command_us_;
   in.gps_new = false;
   r.has_truth = false;
+  drivers::GpsFix receiver_fix;
+  if (gps_ && gps_->poll(receiver_fix) && gps_input_.to_measurement(receiver_fix, in.gps)) {
+    in.gps_new = true;
+    r.gps_lat_deg = receiver_fix.lat_deg;
+    r.gps_lon_deg = receiver_fix.lon_deg;
+  }
   if (world_) {
     const HilGpsFix fix = world_->gps(now_us);
     if (fix.valid) {

@@ -17,7 +17,9 @@
 #include "firmware/core/tick_core.h"
 #include "firmware/hil/fault_injector.h"
 #include "firmware/hil/hil_world.h"
+#include "firmware/io/gps_input.h"
 #include "firmware/io/vehicle_io.h"
+#include "drivers/gps/gps_source.h"
 #include "firmware/telemetry/telemetry.h"
 
 namespace glider::firmware {
@@ -87,6 +89,8 @@ class Runtime {
   std::unique_ptr<drivers::CanBus> watchdog_can_;
   drivers::CanBus* watchdog_port_ = nullptr;
   std::unique_ptr<VehicleIo> io_;
+  std::unique_ptr<drivers::GpsSource> gps_;  // hw: gpsd (null when gps.source is none or gpsd is absent)
+  GpsInput gps_input_;
   std::unique_ptr<TickCore> core_;
   std::unique_ptr<Telemetry> telemetry_;
   std::unique_ptr<LoopWatchdog> watchdog_;
