@@ -7,6 +7,9 @@ glider_layer_library(glider_firmware LINKS glider_model glider_drivers glider_es
 add_executable(gliderd gliderd_main.cpp)
 target_link_libraries(gliderd PRIVATE glider_firmware CLI11::CLI11 glider_warnings)
 
+add_executable(glider-plant plant_main.cpp)
+target_link_libraries(glider-plant PRIVATE glider_firmware CLI11::CLI11 glider_warnings)
+
 add_executable(glider-replay replay_main.cpp)
 target_link_libraries(glider-replay PRIVATE glider_firmware CLI11::CLI11 glider_warnings)
 

@@ -13,11 +13,13 @@ int main(int argc, char** argv) {
   CLI::App app{"gliderd: the UPPGlider onboard runtime (loop, estimator, controller, supervisor)"};
   std::string config_file = "/etc/gliderd/gliderd.yaml";
   std::string out_dir, lcm_url, mission_file, key_file;
-  bool hil = false, lockstep = false, realtime = false, check = false;
+  bool hil = false, lockstep = false, realtime = false, check = false, external_plant = false;
   RuntimeOptions opt;
   app.add_option("-c,--config", config_file, "runtime config (YAML)")->check(CLI::ExistingFile);
   app.add_flag("--hil", hil, "hardware-in-the-loop: the simulated plant behind the drivers");
   app.add_flag("--lockstep", lockstep, "HIL on simulated time, as fast as the CPU allows");
+  app.add_flag("--external-plant", external_plant,
+               "HIL against glider-plant, its own process, over LCM (hil.plant: external; real time)");
   app.add_flag("--realtime", realtime, "HIL at real time (the default for --hil without --lockstep)");
   app.add_option("--out", out_dir, "folder for the flight log (overrides log.folder)");
   app.add_option("--lcm-url", lcm_url, "LCM URL (overrides telemetry.lcm_url)");
@@ -46,7 +48,8 @@ int main(int argc, char** argv) {
   }
   try {
     RuntimeConfig config = load_runtime_config(config_file);
-    if (hil || lockstep) config.mode = RunMode::kHil;
+    if (hil || lockstep || external_plant) config.mode = RunMode::kHil;
+    if (external_plant) config.hil.external_plant = true;
     if (!out_dir.empty()) {
       config.log.folder = out_dir;
       config.log.name = "run";

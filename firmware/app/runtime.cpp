@@ -12,12 +12,12 @@
 #include "drivers/linux/socketcan_bus.h"
 #include "drivers/steady_clock.h"
 #include "firmware/app/realtime.h"
+#include "firmware/hil/lcm_can_bus.h"
+#include "firmware/hil/lcm_gps_source.h"
+#include "firmware/hil/lcm_i2c_bus.h"
 #include "model/geodesy.h"
 
 namespace glider::firmware {
-namespace {
-
-std::atomic<bool> g_stop{false};
 
 LoadedMission load_mission(const RuntimeConfig& c, const model::VehicleParams& v) {
   LoadedMission m;
@@ -40,6 +40,10 @@ model::VehicleParams load_vehicle(const RuntimeConfig& c) {
     throw ConfigError(c.vehicle_file + ": " + e.what());
   }
 }
+
+namespace {
+
+std::atomic<bool> g_stop{false};
 
 CoreConfig core_config(const RuntimeConfig& c) {
   CoreConfig k;
@@ -83,7 +87,13 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
     : config_(config), options_(options), vehicle_(load_vehicle(config)), mission_(load_mission(config, vehicle_)) {
   period_us_ = static_cast<std::int64_t>(std::llround(1e6 / config_.loop.rate_hz));
   const bool hil = config_.mode == RunMode::kHil;
+  const bool external = hil && config_.hil.external_plant;
   if (!hil) options_.lockstep = false;
+  if (external && options_.lockstep)
+    throw ConfigError(config_.file + ": hil.plant: external runs at real time (glider-plant keeps its own "
+                      "clock); lockstep needs hil.plant: internal");
+  if (external && !options_.faults_file.empty())
+    throw ConfigError(options_.faults_file + ": fault scenarios need hil.plant: internal");
   if (options_.lockstep) {
     // Simulated time starts at 1 s, not 0, so that nothing may take 0 for "never".
     auto c = std::make_unique<drivers::ManualClock>(1000000);
@@ -94,7 +104,17 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
   }
   drivers::I2cBus* i2c = nullptr;
   drivers::CanBus* can = nullptr;
-  if (hil) {
+  if (external) {
+    // The buses of the vehicle, carried to glider-plant over LCM; the drivers above are the same.
+    const std::string& url = config_.telemetry.lcm_url;
+    bridge_i2c_ = std::make_unique<LcmI2cBus>(url);
+    bridge_can_ = std::make_unique<LcmCanBus>(*clock_, url);
+    watchdog_can_ = std::make_unique<LcmCanBus>(*clock_, url);
+    i2c = bridge_i2c_.get();
+    can = bridge_can_.get();
+    watchdog_port_ = watchdog_can_.get();
+    gps_ = std::make_unique<LcmGpsSource>(*clock_, url);
+  } else if (hil) {
     world_ = std::make_unique<HilWorld>(*clock_, vehicle_, config_);
     i2c = &world_->i2c();
     can = &world_->can_host();

@@ -41,6 +41,10 @@ struct LoadedMission {
   std::string text;
 };
 
+// The vehicle and mission files the config names, checked (ConfigError naming the file).
+model::VehicleParams load_vehicle(const RuntimeConfig& config);
+LoadedMission load_mission(const RuntimeConfig& config, const model::VehicleParams& vehicle);
+
 class Runtime {
  public:
   // Loads the vehicle and mission named by the config and builds every part of the mode.
@@ -86,6 +90,8 @@ class Runtime {
   std::unique_ptr<HilWorld> world_;
   std::unique_ptr<drivers::I2cBus> linux_i2c_;
   std::unique_ptr<drivers::CanBus> linux_can_;
+  std::unique_ptr<drivers::I2cBus> bridge_i2c_;  // HIL with an external plant (glider-plant)
+  std::unique_ptr<drivers::CanBus> bridge_can_;
   std::unique_ptr<drivers::CanBus> watchdog_can_;
   drivers::CanBus* watchdog_port_ = nullptr;
   std::unique_ptr<VehicleIo> io_;

@@ -7,6 +7,7 @@
 
 #include "controller/autopilot_io.h"
 #include "firmware/telemetry/tick_codec.h"
+#include "firmware/telemetry/truth_msg.h"
 #include "glider_msgs/actuators_t.hpp"
 #include "glider_msgs/command_ack_t.hpp"
 #include "glider_msgs/estimate_t.hpp"
@@ -210,25 +211,7 @@ void Telemetry::handle_record(const TickRecord& r) {
     emit("GLIDER_ACTUATORS", a, t);
     if (r.has_truth) {
       glider_msgs::vehicle_state_t s{};
-      const model::State& x = r.truth;
-      s.utime = t;
-      for (int i = 0; i < 3; ++i) {
-        s.position_ned[i] = x.position[i];
-        s.velocity_body[i] = x.v[i];
-        s.omega_body[i] = x.omega[i];
-        s.r_p[i] = x.r_p[i];
-      }
-      s.quaternion[0] = x.attitude.w();
-      s.quaternion[1] = x.attitude.x();
-      s.quaternion[2] = x.attitude.y();
-      s.quaternion[3] = x.attitude.z();
-      const Eigen::Vector3d e = model::euler_from_quaternion(x.attitude);
-      for (int i = 0; i < 3; ++i) s.euler[i] = e[i];
-      s.m_b = x.m_b;
-      s.delta_r = x.delta_r;
-      s.speed = x.v.norm();
-      s.alpha = std::atan2(x.v.z(), x.v.x());
-      s.beta = s.speed > 0.0 ? std::asin(std::clamp(x.v.y() / s.speed, -1.0, 1.0)) : 0.0;
+      fill_truth_msg(r.truth, Eigen::Vector3d(config_.hil.current_north, config_.hil.current_east, 0.0), t, s);
       emit("GLIDER_TRUTH", s, t);
     }
   }
