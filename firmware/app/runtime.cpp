@@ -15,6 +15,7 @@
 #include "firmware/hil/lcm_can_bus.h"
 #include "firmware/hil/lcm_gps_source.h"
 #include "firmware/hil/lcm_i2c_bus.h"
+#include "firmware/io/gps_thread.h"
 #include "model/geodesy.h"
 
 namespace glider::firmware {
@@ -127,12 +128,14 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
     can = linux_can_.get();
     watchdog_port_ = watchdog_can_.get();
     if (config_.gps.source == "gpsd") {
-      try {
-        gps_ = std::make_unique<drivers::GpsdSource>(*clock_, drivers::GpsdConfig{config_.gps.host, config_.gps.port});
-      } catch (const std::exception& e) {
-        // A vehicle without GPS still flies and surfaces; it says so once.
-        std::fprintf(stderr, "gliderd: warning: GPS: %s: flying without fixes\n", e.what());
-      }
+      // Opened (and reopened) on its own thread: a vehicle whose gpsd is not up yet still flies,
+      // and gets fixes once it is.
+      const drivers::GpsdConfig g{config_.gps.host, config_.gps.port};
+      drivers::Clock* clock = clock_.get();
+      auto t = std::make_unique<GpsThread>(
+          [clock, g]() -> std::unique_ptr<drivers::GpsSource> { return std::make_unique<drivers::GpsdSource>(*clock, g); });
+      gps_thread_ = t.get();
+      gps_ = std::move(t);
     }
   }
   io_ = std::make_unique<VehicleIo>(*clock_, *i2c, *can, config_, vehicle_);
@@ -157,6 +160,7 @@ Runtime::~Runtime() {
   end();
   if (watchdog_) watchdog_->stop();
   if (io_) io_->sensor_io().stop();
+  if (gps_thread_) gps_thread_->stop();
   if (telemetry_) telemetry_->stop();
 }
 
@@ -298,6 +302,7 @@ int Runtime::run() {
     }
   } else {
     io_->sensor_io().start();
+    if (gps_thread_) gps_thread_->start();
     watchdog_->start();
     notify_ready();
     std::int64_t deadline = monotonic_us() + period_us_;

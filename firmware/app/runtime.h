@@ -18,6 +18,7 @@
 #include "firmware/hil/fault_injector.h"
 #include "firmware/hil/hil_world.h"
 #include "firmware/io/gps_input.h"
+#include "firmware/io/gps_thread.h"
 #include "firmware/io/vehicle_io.h"
 #include "drivers/gps/gps_source.h"
 #include "firmware/telemetry/telemetry.h"
@@ -95,7 +96,8 @@ class Runtime {
   std::unique_ptr<drivers::CanBus> watchdog_can_;
   drivers::CanBus* watchdog_port_ = nullptr;
   std::unique_ptr<VehicleIo> io_;
-  std::unique_ptr<drivers::GpsSource> gps_;  // hw: gpsd (null when gps.source is none or gpsd is absent)
+  std::unique_ptr<drivers::GpsSource> gps_;  // hw: gpsd on its thread; external plant: LCM; else null
+  GpsThread* gps_thread_ = nullptr;          // gps_ when it is the gpsd thread
   GpsInput gps_input_;
   std::unique_ptr<TickCore> core_;
   std::unique_ptr<Telemetry> telemetry_;
