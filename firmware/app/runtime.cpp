@@ -153,6 +153,7 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
     faults_ = std::make_unique<FaultInjector>(load_fault_plan(options_.faults_file, options_.lockstep), *world_,
                                               config_, start_us_);
     world_->set_fault_injector(faults_.get());
+    faults_logged_.assign(faults_->plan().faults.size(), FaultLogged{});
   }
 }
 
@@ -202,6 +203,8 @@ void Runtime::tick(std::int64_t now_us, double lateness_s) {
     r.has_truth = true;
     r.truth = world_->plant().state();
   }
+  r.n_fault_events = 0;
+  if (faults_) record_fault_events(r);
 
   const std::int64_t t_core = monotonic_us();
   const CoreOutputs& out = core_->step(in);
@@ -253,6 +256,24 @@ void Runtime::lockstep_tick() {
   }
   world_->advance_to(clock_->now_us());
   tick(t, 0.0);
+}
+
+// Each fault of the scenario applied or removed since the last tick goes into the record, and so
+// into the flight log (HIL_FAULT). Four per tick at most; the rest wait for the next tick.
+void Runtime::record_fault_events(TickRecord& r) {
+  const auto& states = faults_->states();
+  for (std::size_t i = 0; i < states.size() && r.n_fault_events < 4; ++i) {
+    FaultLogged& l = faults_logged_[i];
+    const bool apply = states[i].applied && !l.applied;
+    const bool remove = !apply && states[i].removed && !l.removed;
+    if (!apply && !remove) continue;
+    FaultEventRecord& e = r.fault_events[r.n_fault_events++];
+    e.index = static_cast<std::int32_t>(i);
+    e.kind = static_cast<std::int32_t>(faults_->plan().faults[i].kind);
+    e.applied = apply;
+    e.utime = apply ? states[i].applied_us : states[i].removed_us;
+    (apply ? l.applied : l.removed) = true;
+  }
 }
 
 bool Runtime::finished() const {

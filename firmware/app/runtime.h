@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "drivers/clock.h"
 #include "firmware/app/hil_summary.h"
@@ -81,6 +82,7 @@ class Runtime {
  private:
   void tick(std::int64_t now_us, double lateness_s);
   bool finished() const;
+  void record_fault_events(TickRecord& r);
 
   RuntimeConfig config_;
   RuntimeOptions options_;
@@ -102,6 +104,10 @@ class Runtime {
   std::unique_ptr<TickCore> core_;
   std::unique_ptr<Telemetry> telemetry_;
   std::unique_ptr<LoopWatchdog> watchdog_;
+  struct FaultLogged {
+    bool applied = false, removed = false;
+  };
+  std::vector<FaultLogged> faults_logged_;  // sized at start: what the log has been told
   HilSummary summary_;
   std::unique_ptr<LatencyHistogram> lateness_ = std::make_unique<LatencyHistogram>();
   std::unique_ptr<LatencyHistogram> compute_ = std::make_unique<LatencyHistogram>();

@@ -43,7 +43,7 @@ void GpsThread::run() {
         if (said) std::fprintf(stderr, "gliderd: GPS: connected\n");
         said = false;
       } catch (const std::exception& e) {
-        if (!said) std::fprintf(stderr, "gliderd: warning: GPS: %s: flying without fixes, retrying every %.0f s\n",
+        if (!said) std::fprintf(stderr, "gliderd: warning: GPS: %s: flying without fixes, retrying every %g s\n",
                                 e.what(), retry_s_);
         said = true;
         next_try = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(retry_s_));
@@ -53,7 +53,7 @@ void GpsThread::run() {
       drivers::GpsFix fix;
       while (source->poll(fix)) mailbox_.write({++written_, fix});
       if (!source->connected()) {
-        std::fprintf(stderr, "gliderd: warning: GPS: connection lost, retrying every %.0f s\n", retry_s_);
+        std::fprintf(stderr, "gliderd: warning: GPS: connection lost, retrying every %g s\n", retry_s_);
         said = true;
         source.reset();
         next_try = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(retry_s_));

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controller/autopilot_io.h"
+#include "firmware/hil/fault_plan.h"
 #include "firmware/telemetry/tick_codec.h"
 #include "firmware/telemetry/truth_msg.h"
 #include "glider_msgs/actuators_t.hpp"
@@ -13,6 +14,7 @@
 #include "glider_msgs/estimate_t.hpp"
 #include "glider_msgs/estimator_health_t.hpp"
 #include "glider_msgs/gps_t.hpp"
+#include "glider_msgs/hil_fault_t.hpp"
 #include "glider_msgs/health_t.hpp"
 #include "glider_msgs/imu_t.hpp"
 #include "glider_msgs/loop_stats_t.hpp"
@@ -276,6 +278,15 @@ void Telemetry::handle_record(const TickRecord& r) {
     emit("GLIDER_SUPERVISOR_EVENT", m, t);
   }
 
+  for (std::int32_t k = 0; k < r.n_fault_events && k < 4; ++k) {
+    const FaultEventRecord& f = r.fault_events[k];
+    glider_msgs::hil_fault_t m;
+    m.utime = f.utime;
+    m.index = f.index;
+    m.kind = to_string(static_cast<FaultKind>(f.kind));
+    m.applied = f.applied;
+    emit("HIL_FAULT", m, t);
+  }
   if (r.in.gps_new) {
     glider_msgs::gps_t g{};
     g.utime = r.in.gps.utime;

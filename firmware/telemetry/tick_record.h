@@ -19,6 +19,14 @@ struct LoopTiming {
   bool memory_locked = false;
 };
 
+// A HIL fault applied or removed during the tick (fault injection only).
+struct FaultEventRecord {
+  std::int64_t utime = 0;
+  std::int32_t index = 0;  // in the scenario
+  std::int32_t kind = 0;   // FaultKind
+  bool applied = false;
+};
+
 struct TickRecord {
   CoreInputs in;
   CoreOutputs out;
@@ -37,6 +45,8 @@ struct TickRecord {
   model::State truth;
   double gps_lat_deg = 0.0;
   double gps_lon_deg = 0.0;
+  FaultEventRecord fault_events[4];
+  std::int32_t n_fault_events = 0;
 };
 
 }  // namespace glider::firmware

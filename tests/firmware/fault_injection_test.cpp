@@ -4,12 +4,16 @@
 // sensor's or node's reporting latency, and starts the abort.
 #include <gtest/gtest.h>
 
+#include <lcm/lcm-cpp.hpp>
+
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "firmware/app/runtime.h"
 #include "firmware/config/yaml_fields.h"
 #include "firmware/hil/fault_plan.h"
+#include "glider_msgs/hil_fault_t.hpp"
 #include "runtime_test_util.h"
 
 namespace glider::firmware {
@@ -140,6 +144,44 @@ TEST(FaultInjection, ShortNackBurstIsRiddenOut) {
   const Outcome o = fly_with("{kind: i2c_nack_burst, at_s: 60, duration_s: 1, params: {device: pressure, count: 5}}",
                              90.0);
   EXPECT_FALSE(o.aborted) << controller::to_string(o.reason);
+}
+
+}  // namespace
+}  // namespace glider::firmware
+
+namespace glider::firmware {
+namespace {
+
+// Every fault of the scenario is in the flight log: applied, and removed when its duration ends.
+TEST(FaultInjection, EveryFaultAppliedAndRemovedIsInTheFlightLog) {
+  const std::string dir = testing::temp_dir("faultlog");
+  const std::string plan = dir + "/faults.yaml";
+  std::ofstream(plan) << "faults:\n"
+                         "  - {kind: i2c_nack_burst, at_s: 5, params: {device: imu, count: 3}}\n"
+                         "  - {kind: pressure_spike, at_s: 6, duration_s: 1, params: {delta_pa: 5000}}\n"
+                         "  - {kind: battery_sag, at_s: 6, duration_s: 2, params: {volts: 0.5}}\n";
+  RuntimeOptions o;
+  o.lockstep = true;
+  o.quiet = true;
+  o.faults_file = plan;
+  {
+    Runtime rt(testing::hil_config(dir, testing::test_lcm_url(41)), o);
+    rt.begin();
+    for (int i = 0; i < 10 * 50; ++i) rt.lockstep_tick();
+    rt.end();
+  }
+  lcm::LogFile log(dir + "/run.lcmlog", "r");
+  ASSERT_TRUE(log.good());
+  std::vector<std::string> seen;
+  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+    if (ev->channel != "HIL_FAULT") continue;
+    glider_msgs::hil_fault_t m;
+    ASSERT_GT(m.decode(ev->data, 0, ev->datalen), 0);
+    seen.push_back(std::to_string(m.index) + " " + m.kind + (m.applied ? " applied" : " removed"));
+  }
+  const std::vector<std::string> want{"0 i2c_nack_burst applied", "1 pressure_spike applied",
+                                      "2 battery_sag applied", "1 pressure_spike removed", "2 battery_sag removed"};
+  EXPECT_EQ(seen, want);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ legs:
 
 COLUMNS = ["mission", "kind", "expected", "at_s", "duration_s", "crashed", "hung", "exit_code",
            "abort_taken", "abort_condition", "detected", "detect_s", "abort_s", "abort_after_detect_s",
-           "surfaced", "log_complete", "as_expected"]
+           "surfaced", "log_complete", "fault_in_log", "as_expected"]
 
 
 @pytest.mark.skipif(not GLIDERD.exists(), reason="gliderd not built")
@@ -62,6 +62,7 @@ def test_small_campaign_on_a_local_cluster(tmp_path):
     assert (out / "campaign.csv").exists() and (out / "campaign.png").exists()
     assert not df["crashed"].any() and not df["hung"].any(), df[["mission", "exit_code", "stderr_tail"]]
     assert df["log_complete"].all(), df[["mission", "log_seconds", "run_s", "log_error"]]
+    assert df["fault_in_log"].all(), df[["mission", "kind", "fault_in_log"]]
 
     leak = df[df.kind == "leak"]
     assert len(leak) == 2

@@ -20,9 +20,9 @@ def log_files(out_dir):
 def read_log(out_dir):
     """Dict of what the campaign needs from the log; 'read_error' says why a log did not read to its end."""
     import lcm
-    from glider_msgs import command_ack_t, mission_status_t, supervisor_event_t, vehicle_state_t
+    from glider_msgs import command_ack_t, hil_fault_t, mission_status_t, supervisor_event_t, vehicle_state_t
 
-    r = {"events": [], "acks": [], "last_depth": None, "first_tick_utime": None, "last_tick_utime": None,
+    r = {"events": [], "acks": [], "faults": [], "last_depth": None, "first_tick_utime": None, "last_tick_utime": None,
          "last_mode": None, "read_error": "", "log_files": 0, "log_bytes": 0}
     files = log_files(out_dir)
     r["log_files"] = len(files)
@@ -46,6 +46,9 @@ def read_log(out_dir):
                     r["last_depth"] = vehicle_state_t.decode(ev.data).position_ned[2]
                 elif ch == "GLIDER_MISSION":
                     r["last_mode"] = mission_status_t.decode(ev.data).mode_name
+                elif ch == "HIL_FAULT":
+                    m = hil_fault_t.decode(ev.data)
+                    r["faults"].append((m.utime, m.kind, bool(m.applied)))
                 elif ch == "GLIDER_COMMAND_ACK":
                     m = command_ack_t.decode(ev.data)
                     r["acks"].append((m.utime, bool(m.accepted), m.reason))
@@ -81,6 +84,8 @@ def judge(kind, expected, fault_utime, log, run_seconds):
     out["log_complete"] = (not log["read_error"] and covered is not None and run_seconds is not None
                            and abs(covered - run_seconds) <= 1.0)
     out["log_error"] = log["read_error"]
+    # The fault itself is in the log (HIL_FAULT), applied, with the time the runner saw on stderr.
+    out["fault_in_log"] = any(f[1] == kind and f[2] and (t0 is None or f[0] == t0) for f in log["faults"])
     # The command channel: what the vehicle answered.
     # Every answer counts: the campaign sends no other commands, and an answer's utime is the
     # telemetry thread's newest tick, which in lockstep may lag the loop by its ring (1024 ticks).

@@ -137,7 +137,7 @@ def run_mission(spec, opts):
     log = analyse.read_log(str(out))
     row.update(analyse.judge(spec["kind"], spec["expected"], fault_utime, log, run_seconds))
     row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
-                              and row["log_complete"])
+                              and row["log_complete"] and row["fault_in_log"])
     row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300] if (hung or row["crashed"]) else ""
     if opts["keep"] == "none" or (opts["keep"] == "failed" and row["as_expected"]):
         for p in out.glob("*.lcmlog"):
@@ -186,9 +186,10 @@ def summarise(df):
         "abort_after_det_max_s": g["abort_after_detect_s"].apply(fmax),
         "surfaced": g["surfaced"].sum(),
         "log_ok": g["log_complete"].sum(),
+        "fault_logged": g["fault_in_log"].sum(),
         "as_expected": g["as_expected"].sum(),
     })
-    for c in ("crash", "hang", "capped", "abort_taken", "surfaced", "log_ok", "as_expected"):
+    for c in ("crash", "hang", "capped", "abort_taken", "surfaced", "log_ok", "fault_logged", "as_expected"):
         t[c] = t[c].astype(int)
     return t
 
