@@ -1,5 +1,7 @@
 #include "model/identification/hull_geometry.h"
 
+#include "model/yaml_strict.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -44,6 +46,17 @@ void only_keys(const YAML::Node& node, const std::string& where, std::initialize
   }
 }
 
+// A text value (a scalar): a mapping or a list where a name belongs is refused by its key.
+std::string text(const YAML::Node& node, const std::string& key, const std::string& where) {
+  const YAML::Node v = node[key];
+  if (!v) throw std::invalid_argument(where + ": missing key '" + key + "'");
+  if (!v.IsScalar())
+    throw std::invalid_argument((where.empty() ? key : where + "." + key) + ": must be a text, not a " +
+                                (v.IsMap() ? "mapping" : v.IsSequence() ? "list" : "null") + " (line " +
+                                std::to_string(strict::line_of(v)) + ")");
+  return v.Scalar();
+}
+
 double number(const YAML::Node& node, const std::string& key, const std::string& where) {
   const YAML::Node v = node[key];
   if (!v) throw std::invalid_argument(where + ": missing key '" + key + "'");
@@ -78,7 +91,7 @@ FinOrientation parse_orientation(const std::string& s, const std::string& where)
 }
 
 void parse_profile(const YAML::Node& hull, HullGeometry& h) {
-  const std::string shape = hull["shape"] ? hull["shape"].as<std::string>() : "capped_cylinder";
+  const std::string shape = hull["shape"] ? text(hull, "shape", "hull") : "capped_cylinder";
   if (shape == "capped_cylinder") {
     h.shape = HullShape::kCappedCylinder;
     only_keys(hull, "hull", {"shape", "nose", "sections", "tail"});
@@ -148,12 +161,12 @@ ReferenceTable parse_reference(const YAML::Node& node) {
             {"name", "about", "fin_convention", "X_udot", "Y_vdot", "Z_wdot", "K_pdot", "M_qdot", "N_rdot"});
   ReferenceTable t;
   if (!node["name"]) throw std::invalid_argument("reference: missing key 'name'");
-  t.name = node["name"].as<std::string>();
-  const std::string about = node["about"] ? node["about"].as<std::string>() : "";
+  t.name = text(node, "name", "reference");
+  const std::string about = node["about"] ? text(node, "about", "reference") : "";
   if (about == "nose") t.about_nose = true;
   else if (about != "centre_of_buoyancy")
     throw std::invalid_argument("reference.about: must be nose or centre_of_buoyancy");
-  const std::string conv = node["fin_convention"] ? node["fin_convention"].as<std::string>() : "physical";
+  const std::string conv = node["fin_convention"] ? text(node, "fin_convention", "reference") : "physical";
   if (conv == "paper") t.paper_fin_convention = true;
   else if (conv != "physical") throw std::invalid_argument("reference.fin_convention: must be physical or paper");
   t.X_udot = optional_number(node, "X_udot", "reference");
@@ -361,11 +374,11 @@ HullGeometry parse_hull_geometry(const YAML::Node& root) {
     for (std::size_t i = 0; i < fins.size(); ++i) {
       const YAML::Node f = fins[i];
       FinSet s;
-      s.name = f.IsMap() && f["name"] ? f["name"].as<std::string>() : "fin" + std::to_string(i);
+      s.name = f.IsMap() && f["name"] ? text(f, "name", "fins[" + std::to_string(i) + "]") : "fin" + std::to_string(i);
       const std::string where = "fins." + s.name;
       only_keys(f, where, {"name", "orientation", "a_fin", "x_leading_edge", "chord"});
       if (!f["orientation"]) throw std::invalid_argument(where + ": missing key 'orientation'");
-      s.orientation = parse_orientation(f["orientation"].as<std::string>(), where);
+      s.orientation = parse_orientation(text(f, "orientation", where), where);
       s.a_fin = positive(f, "a_fin", where);
       s.x_leading_edge = number(f, "x_leading_edge", where);
       s.chord = positive(f, "chord", where);
@@ -380,9 +393,12 @@ HullGeometry parse_hull_geometry(const YAML::Node& root) {
 HullGeometry load_hull_geometry(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::invalid_argument("cannot open hull file '" + path + "'");
+    // Only a regular file of sane size, and no key given twice (model/yaml_strict.h).
+    root = strict::load(strict::read_regular_file(path));
+  } catch (const strict::FileError& e) {
+    throw std::invalid_argument("cannot open hull file '" + path + "': " + e.what());
+  } catch (const strict::KeyError& e) {
+    throw std::invalid_argument("hull file '" + path + "': " + e.key() + ": " + e.what());
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument("hull file '" + path + "': YAML error: " + e.what());
   }

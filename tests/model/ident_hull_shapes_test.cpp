@@ -153,6 +153,14 @@ TEST(HullShapes, UnknownAndBadKeysAreRefusedByName) {
   EXPECT_NE(refused("hull: {shape: table, profile: [[0, 0], [0.5, 0.1], [0.4, 0.1]]}\n").find("hull.profile[2]"),
             std::string::npos);
   EXPECT_NE(refused(myring + "}\nreference: {name: x, about: tail}\n").find("reference.about"), std::string::npos);
+  // A mapping or a list where a name belongs is refused by its key (yaml-cpp said "bad conversion").
+  EXPECT_NE(refused("hull: {shape: {a: 1}}\n").find("hull.shape: must be a text, not a mapping (line 1)"),
+            std::string::npos);
+  EXPECT_NE(refused(myring + "}\nfins: [{name: f, orientation: [1, 2], a_fin: 0.3, x_leading_edge: 1.0, chord: 0.1}]\n")
+                .find("fins.f.orientation: must be a text, not a list"),
+            std::string::npos);
+  EXPECT_NE(refused(myring + "}\nreference: {name: {x: 1}}\n").find("reference.name: must be a text"),
+            std::string::npos);
 }
 
 }  // namespace
