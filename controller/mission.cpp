@@ -12,6 +12,7 @@
 #include "model/plant.h"
 #include "model/steady_glide.h"
 #include "model/steady_spiral.h"
+#include "model/yaml_strict.h"
 
 namespace glider::controller {
 namespace {
@@ -274,9 +275,13 @@ double vehicle_depth_rating(const model::VehicleParams& vehicle) { return vehicl
 Mission parse_mission_yaml(const std::string& text, const std::string& file, const model::VehicleParams& p) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw MissionError(file + ":" + std::to_string(e.mark.line + 1) + ": <yaml>: malformed YAML: " + e.msg);
+    root = model::strict::load(text);  // no key twice in any mapping, keys plain names
+  } catch (const model::strict::KeyError& e) {
+    std::string problem = e.what();  // "line N: problem"
+    const std::size_t colon = problem.find(": ");
+    if (e.line() > 0 && colon != std::string::npos) problem = problem.substr(colon + 2);
+    const std::string key = e.key() == "<file>" ? "<yaml>" : e.key();
+    throw MissionError(file + ":" + std::to_string(e.line() > 0 ? e.line() : 1) + ": " + key + ": " + problem);
   }
   Mission m;
   m.file = file;

@@ -133,12 +133,7 @@ RuntimeConfig parse_runtime_config(const std::string& text, const std::string& f
   RuntimeConfig c;
   c.file = file;
   c.text = text;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = load_yaml_strict(text, file);
   if (!root.IsMap()) throw ConfigError(file + ": must be a mapping of sections");
   YamlFields top(root, file, "");
   top.only({"vehicle", "mission", "mode", "loop", "sensors", "can", "gps", "telemetry", "log",

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "model/yaml_strict.h"
+
 namespace glider::firmware {
 namespace {
 std::string where(const std::string& file, const YAML::Node& n) {
@@ -19,6 +21,24 @@ YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string pre
     : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
     fail_at(node_, prefix_.empty() ? "<top>" : prefix_, "must be a mapping of keys to values");
+}
+
+YAML::Node load_yaml_strict(const std::string& text, const std::string& file, const char* malformed) {
+  try {
+    return model::strict::load(text);
+  } catch (const model::strict::KeyError& e) {
+    // what() is "line N: problem"; the file and the key go in front of the problem.
+    std::string problem = e.what();
+    const std::size_t colon = problem.find(": ");
+    if (e.line() > 0 && colon != std::string::npos) problem = problem.substr(colon + 2);
+    const std::string where = file + ":" + std::to_string(e.line() > 0 ? e.line() : 1) + ": ";
+    if (e.key() == "<file>") {
+      const std::string tag = "malformed YAML: ";
+      if (problem.rfind(tag, 0) == 0) problem = problem.substr(tag.size());
+      throw ConfigError(where + malformed + ": " + problem);
+    }
+    throw ConfigError(where + e.key() + ": " + problem);
+  }
 }
 
 void YamlFields::only(std::initializer_list<const char*> known) const {

@@ -16,6 +16,11 @@ class ConfigError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// Parses a config-like YAML text strictly (model/yaml_strict.h: no key twice in any mapping, keys
+// plain names). ConfigError "file:line: <what>: message" for malformed YAML (what: e.g. "malformed
+// YAML"), "file:line: key: problem" for a bad key.
+YAML::Node load_yaml_strict(const std::string& text, const std::string& file, const char* malformed = "malformed YAML");
+
 class YamlFields {
  public:
   // node must be a mapping (or null: an empty section). prefix is the key path of the section.

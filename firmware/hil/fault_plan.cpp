@@ -147,12 +147,7 @@ const std::vector<FaultKind>& all_fault_kinds() {
 }
 
 FaultPlan parse_fault_plan(const std::string& yaml_text, const std::string& file, bool lockstep) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": not YAML: " + e.msg);
-  }
+  const YAML::Node root = load_yaml_strict(yaml_text, file, "not YAML");
   FaultPlan plan;
   plan.file = file;
   const YamlFields top(root, file, "");

@@ -131,11 +131,11 @@ TEST(MissionFile, OtherSpeedSpecsAndOptionalKeys) {
 TEST(MissionFile, MalformedYaml) { EXPECT_REFUSED("name: [unclosed\n", "m.yaml:", "malformed YAML"); }
 
 TEST(MissionFile, DuplicateKeys) {
-  EXPECT_REFUSED(replace(base(), "name: t\n", "name: t\nname: u\n"), "m.yaml:2: name:", "duplicate key");
+  EXPECT_REFUSED(replace(base(), "name: t\n", "name: t\nname: u\n"), "m.yaml:2: name:", "key given twice (first at line");
   EXPECT_REFUSED(replace(base(), "    yos: 3\n", "    yos: 3\n    yos: 4\n"), "m.yaml:17: legs[0].yos:",
-                 "duplicate key");
+                 "key given twice (first at line");
   EXPECT_REFUSED(replace(base(), "  stall_time: 120\n", "  stall_time: 120\n  stall_time: 100\n"),
-                 "m.yaml:7: abort.stall_time:", "duplicate key");
+                 "m.yaml:7: abort.stall_time:", "key given twice (first at line");
 }
 
 TEST(MissionFile, UnknownKeys) {

@@ -42,7 +42,7 @@ TEST(RuntimeConfig, UnknownKeyIsRefusedWithItsPathAndLine) {
 
 TEST(RuntimeConfig, KeyGivenTwiceIsRefused) {
   const std::string e = error_of("vehicle: a.yaml\nmission: m.yaml\nvehicle: b.yaml\n");
-  EXPECT_NE(e.find("vehicle: given twice"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.yaml:3: vehicle: key given twice (first at line 1)"), std::string::npos) << e;
 }
 
 TEST(RuntimeConfig, OutOfRangeValuesAreRefusedWithTheRange) {
