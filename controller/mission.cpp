@@ -68,7 +68,7 @@ class Section {
   double number(const std::string& key) {
     const YAML::Node n = take(key);
     double x = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, x) || !std::isfinite(x))
+    if (!model::strict::plain_number(n, x))  // untagged, unquoted, finite: '3' and !!str 3 are text
       fail_at(n, key_path(key), "must be a finite number");
     return x;
   }
@@ -86,7 +86,7 @@ class Section {
   int integer_in(const std::string& key, int lo, int hi) {
     const YAML::Node n = take(key);
     long v = 0;
-    if (!n.IsScalar() || !YAML::convert<long>::decode(n, v)) fail_at(n, key_path(key), "must be a whole number");
+    if (!n.IsScalar() || n.Tag() != "?" || !YAML::convert<long>::decode(n, v)) fail_at(n, key_path(key), "must be a whole number");
     if (v < lo || v > hi)
       fail(key, "out of range: " + std::to_string(v) + " not in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return static_cast<int>(v);
@@ -95,7 +95,7 @@ class Section {
     if (!has(key)) return fallback;
     const YAML::Node n = take(key);
     bool b = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) fail_at(n, key_path(key), "must be true or false");
+    if (!n.IsScalar() || n.Tag() != "?" || !YAML::convert<bool>::decode(n, b)) fail_at(n, key_path(key), "must be true or false");
     return b;
   }
   std::string text(const std::string& key) {

@@ -1,4 +1,5 @@
 #include "estimator/estimator_config.h"
+#include "model/yaml_strict.h"
 
 #include <cmath>
 #include <functional>
@@ -144,17 +145,13 @@ namespace {
 double as_double(const YAML::Node& v, const std::string& file, const std::string& key) {
   if (!v.IsScalar()) fail(file, v.Mark(), key, "expected a number");
   double d = 0.0;
-  try {
-    d = v.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(file, v.Mark(), key, "expected a number, got '" + v.Scalar() + "'");
-  }
-  if (!std::isfinite(d)) fail(file, v.Mark(), key, "must be finite");
+  // Untagged and unquoted ('3' and !!str 3 are text), and finite (model/yaml_strict.h).
+  if (!model::strict::plain_number(v, d)) fail(file, v.Mark(), key, "expected a number, got '" + v.Scalar() + "'");
   return d;
 }
 
 int as_int(const YAML::Node& v, const std::string& file, const std::string& key) {
-  if (!v.IsScalar()) fail(file, v.Mark(), key, "expected an integer");
+  if (!v.IsScalar() || v.Tag() != "?") fail(file, v.Mark(), key, "expected an integer");
   try {
     return v.as<int>();
   } catch (const YAML::Exception&) {

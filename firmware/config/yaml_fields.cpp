@@ -77,12 +77,8 @@ void YamlFields::number(const char* key, double& out, double min, double max) co
   if (!has(key)) return;
   const YAML::Node n = node_[key];
   double v = 0.0;
-  try {
-    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(key, "not a number");
-  }
+  // A number as the files write one: untagged and unquoted ('3' and !!str 3 are text), finite.
+  if (!model::strict::plain_number(n, v)) fail(key, "not a number");
   if (!std::isfinite(v) || v < min || v > max) {
     std::ostringstream s;
     s << "value " << n.Scalar() << " outside [" << min << ", " << max << "]";
@@ -96,7 +92,7 @@ void YamlFields::integer(const char* key, std::int64_t& out, std::int64_t min, s
   const YAML::Node n = node_[key];
   std::int64_t v = 0;
   try {
-    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "");
+    if (!n.IsScalar() || n.Tag() != "?") throw YAML::Exception(n.Mark(), "");
     v = n.as<std::int64_t>();
   } catch (const YAML::Exception&) {
     fail(key, "not an integer");
@@ -112,7 +108,7 @@ void YamlFields::integer(const char* key, std::int64_t& out, std::int64_t min, s
 void YamlFields::boolean(const char* key, bool& out) const {
   if (!has(key)) return;
   try {
-    if (!node_[key].IsScalar()) throw YAML::Exception(node_[key].Mark(), "");
+    if (!node_[key].IsScalar() || node_[key].Tag() != "?") throw YAML::Exception(node_[key].Mark(), "");
     out = node_[key].as<bool>();
   } catch (const YAML::Exception&) {
     fail(key, "not true or false");

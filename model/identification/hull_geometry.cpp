@@ -61,12 +61,9 @@ double number(const YAML::Node& node, const std::string& key, const std::string&
   const YAML::Node v = node[key];
   if (!v) throw std::invalid_argument(where + ": missing key '" + key + "'");
   double x = 0.0;
-  try {
-    x = v.as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(where + "." + key + ": not a number");
-  }
-  if (!std::isfinite(x)) throw std::invalid_argument(where + "." + key + ": not a finite number");
+  // Untagged and unquoted ('3' and !!str 3 are text), finite (model/yaml_strict.h).
+  if (!strict::plain_number(v, x))
+    throw std::invalid_argument(where + "." + key + ": not a finite number (line " + std::to_string(strict::line_of(v)) + ")");
   return x;
 }
 
@@ -324,6 +321,20 @@ void validate(const HullGeometry& hull) {
   validate_profile(hull);
   if (!(hull.rho > 0.0)) throw std::invalid_argument("rho must be > 0");
   const double l = hull.length();
+  // Physical ranges of a vehicle hull (a glider is ~1-3 m; the largest AUVs ~20 m).
+  if (!(l <= 100.0)) throw std::invalid_argument("hull: length " + std::to_string(l) + " m is outside (0, 100] m");
+  if (!(hull.main_diameter() <= 10.0))
+    throw std::invalid_argument("hull: diameter " + std::to_string(hull.main_diameter()) + " m is outside (0, 10] m");
+  if (!(l <= 1000.0 * hull.main_diameter()))
+    throw std::invalid_argument("hull: length/diameter " + std::to_string(l / hull.main_diameter()) +
+                                " is above 1000: not a vehicle hull (a diameter in mm where m belong?)");
+  if (!(hull.rho >= 900.0 && hull.rho <= 1100.0))
+    throw std::invalid_argument("rho: " + std::to_string(hull.rho) + " kg/m^3 is outside [900, 1100] kg/m^3 (water)");
+  // Without alpha_f, X_udot takes Lamb's k1 of the l/d spheroid, which needs l > d.
+  if (!(hull.alpha_f > 0.0) && !(l > hull.main_diameter()))
+    throw std::invalid_argument("hull: length " + std::to_string(l) + " m must exceed the diameter " +
+                                std::to_string(hull.main_diameter()) +
+                                " m for Lamb's k1 (X_udot, eq. 15); give alpha_f for a body as wide as long");
   for (const auto& f : hull.fins) {
     const std::string where = "fins." + f.name;
     if (!(f.chord > 0.0 && f.a_fin > 0.0)) throw std::invalid_argument(where + ": a_fin and chord must be > 0");
