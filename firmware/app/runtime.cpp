@@ -214,7 +214,8 @@ void Runtime::tick(std::int64_t now_us, double lateness_s) {
 
   const SensorSnapshot& snap = io_->last_snapshot();
   r.imu_temperature = snap.imu.temperature_degc;
-  r.imu_errors = static_cast<std::int32_t>(snap.imu_health.bad_reads + snap.imu_health.discarded);
+  r.imu_errors = static_cast<std::int32_t>(snap.imu_health.bad_reads + snap.imu_health.discarded +
+                                          io_->imu_spikes_rejected());
   r.depth_measured = snap.depth_m;
   r.pressure_errors = static_cast<std::int32_t>(snap.pressure_health.crc_errors);
   r.actuator_command[0] = io_->moving_mass().commanded_position();

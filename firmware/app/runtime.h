@@ -70,6 +70,7 @@ class Runtime {
   HilWorld* world() { return world_.get(); }
   Telemetry& telemetry() { return *telemetry_; }
   std::int64_t ticks() const { return tick_; }
+  std::uint64_t imu_spikes_rejected() const { return io_->imu_spikes_rejected(); }
   // Real time: wake-up lateness against the absolute deadline, the tick's compute time (HIL:
   // with the plant) and the core's alone, over the whole run.
   const LatencyHistogram& lateness() const { return *lateness_; }

@@ -86,6 +86,9 @@ void VehicleIo::gather(std::int64_t now_us, CoreInputs& in) {
   // Beyond the configured ranges (500 dps, 4 g) the chip saturates: not a measurement.
   in.imu.valid = snap_.imu_valid && !snap_.imu_stale && !snap_.imu_frozen &&
                  plausible(s.angular_rate_rad_s, 8.7) && plausible(s.specific_force_m_s2, 39.0);
+  // A new sample that jumps further than a hull can move in one period is left out.
+  if (in.imu_new && in.imu.valid && !spike_gate_.accept(s.angular_rate_rad_s, s.specific_force_m_s2))
+    in.imu.valid = false;
 
   const drivers::PressureSample& p = snap_.pressure;
   in.pressure_new = snap_.pressure_valid && p.utime != last_pressure_utime_;

@@ -18,6 +18,7 @@
 #include "drivers/sensors/ms5837.h"
 #include "firmware/config/runtime_config.h"
 #include "firmware/core/core_io.h"
+#include "firmware/io/imu_spike_gate.h"
 #include "firmware/sensor_io.h"
 #include "model/vehicle_params.h"
 
@@ -49,6 +50,7 @@ class VehicleIo {
   const drivers::RudderDriver& rudder() const { return rudder_; }
   const drivers::PowerMonitor& power() const { return power_; }
   const SensorSnapshot& last_snapshot() const { return snap_; }
+  std::uint64_t imu_spikes_rejected() const { return spike_gate_.rejected(); }
   double ballast_density() const { return ballast_density_; }
 
  private:
@@ -64,6 +66,7 @@ class VehicleIo {
   double ballast_density_;
   SensorSnapshot snap_;
   std::int64_t last_imu_utime_ = -1;
+  ImuSpikeGate spike_gate_;
   std::int64_t last_pressure_utime_ = -1;
   bool emergency_sent_ = false;
   std::int64_t emergency_repeats_ = 0;

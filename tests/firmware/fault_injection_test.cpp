@@ -140,6 +140,20 @@ TEST(FaultInjection, SilentActuatorAbortsAsActuatorFault) {
   EXPECT_LE(o.abort_after_fault_s, 5.0 + 1.5);
 }
 
+// A short IMU spike (a knock on the hull, a glitch on the bus) is not a reason to surface: the
+// spike is left out and the estimate stays healthy. (Before, the gyro spike was integrated into the
+// attitude and the filter went unhealthy 50-215 s later, or the vehicle overshot its dive.)
+TEST(FaultInjection, ShortImuSpikeIsRiddenOut) {
+  // The first is what made a campaign mission (seed 2026, imu_spike-000) abort 177 s later.
+  for (const char* spike : {"{kind: imu_spike, at_s: 70.84, duration_s: 0.173, params: {gyro_rad_s: 0.877, accel_m_s2: 11.68}}",
+                            "{kind: imu_spike, at_s: 60, duration_s: 0.3, params: {gyro_rad_s: 2.0, accel_m_s2: 30}}",
+                            "{kind: imu_spike, at_s: 120, duration_s: 0.05, params: {gyro_rad_s: 0.5, accel_m_s2: 8}}"}) {
+    SCOPED_TRACE(spike);
+    const Outcome o = fly_with(spike, 600.0);
+    EXPECT_FALSE(o.aborted) << controller::to_string(o.reason) << " " << o.abort_after_fault_s << " s after";
+  }
+}
+
 TEST(FaultInjection, ShortNackBurstIsRiddenOut) {
   const Outcome o = fly_with("{kind: i2c_nack_burst, at_s: 60, duration_s: 1, params: {device: pressure, count: 5}}",
                              90.0);
