@@ -66,6 +66,17 @@ void Autopilot::reset_flight() {
   m_b_cmd_ = vehicle_.pump.m_b_min;
 }
 
+bool Autopilot::ready_to_dive(const ControllerInput& in) const {
+  const VehicleStatus& v = in.status;
+  const ActuatorsFeedback& a = in.actuators;
+  // No dive without a depth of its own (the supervisor's depth limit reads the pressure sensor,
+  // not the estimate), an IMU, the pump and the moving mass, a dry hull and a battery above the
+  // mission's limit.
+  return in.nav.valid && in.nav.healthy && !v.imu_stale && !v.imu_faulty && !v.pressure_stale &&
+         !v.pressure_faulty && v.depth_measured_valid && a.moving_mass.ok && a.ballast_pump.ok && !v.leak &&
+         v.battery_valid && v.battery_voltage > mission_.abort.min_battery_voltage && !v.watchdog_abort;
+}
+
 void Autopilot::start(std::int64_t utime) {
   reset_flight();
   started_once_ = true;
@@ -323,8 +334,10 @@ ControllerOutput Autopilot::step(const ControllerInput& in) {
     mode_ = MissionMode::kIdle;  // cleared: wait for a new start
     reset_flight();
   } else if (mode_ == MissionMode::kIdle && !mission_.legs.empty() &&
-             (in.command.kind == OperatorCommandKind::kStartMission ||
-              (mission_.autostart && !started_once_ && in.nav.valid && in.nav.healthy))) {
+             (in.command.kind == OperatorCommandKind::kStartMission || (mission_.autostart && !started_once_)) &&
+             ready_to_dive(in)) {
+    // An autostart waits for readiness; an operator's start while not ready is not taken (the
+    // vehicle stays at the surface, where the operator sees why in GLIDER_HEALTH).
     start(in.utime);
     enter_descend(in);
   }

@@ -24,6 +24,9 @@ class Autopilot {
  private:
   void start(std::int64_t utime);
   void reset_flight();
+  // Whether the vehicle may leave the surface: the sensors and actuators the flight and the
+  // supervisor need are there, and the estimate is valid and healthy.
+  bool ready_to_dive(const ControllerInput& in) const;
   void enter_descend(const ControllerInput& in);
   void enter_climb(const ControllerInput& in);
   void enter_surface();

@@ -208,6 +208,15 @@ void FaultInjector::apply(std::size_t i, bool on, std::int64_t t_us) {
         stop_hog();
       }
       break;
+    case FaultKind::kPromBad: {
+      // What the driver reads at its next reset: a CRC-4 that does not match (a bit flipped in
+      // C3), or all zeros (CRC-4 0 matches; no real chip has such coefficients).
+      drivers::Ms5837Prom prom = drivers::ms5837_example_prom();
+      if (on && f.count == 1) prom.fill(0);
+      if (on && f.count == 0) prom[3] ^= 0x0100;
+      world_.pressure_chip().set_prom(prom);
+      break;
+    }
   }
   std::fprintf(stderr, "gliderd: fault %zu %s %s utime=%" PRId64 "\n", i, to_string(f.kind),
                on ? "applied" : "removed", t_us);

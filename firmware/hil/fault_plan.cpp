@@ -34,6 +34,7 @@ constexpr KindName kKinds[] = {
     {FaultKind::kReplayedCommand, "replayed_command"},
     {FaultKind::kWallClockJump, "wall_clock_jump"},
     {FaultKind::kCpuHog, "cpu_hog"},
+    {FaultKind::kPromBad, "prom_bad"},
 };
 
 FaultTarget parse_node(const YamlFields& p, const char* fallback) {
@@ -123,6 +124,13 @@ void parse_params(const YamlFields& p, Fault& f) {
       p.integer("threads", n, 1, 64);
       f.count = static_cast<int>(n);
       break;
+    case FaultKind::kPromBad: {
+      p.only({"mode"});
+      std::string mode = "crc";
+      p.choice("mode", mode, {"crc", "zeros"});
+      f.count = mode == "zeros" ? 1 : 0;
+      break;
+    }
     default:
       p.only({});
       break;

@@ -37,6 +37,7 @@ enum class FaultKind {
   kReplayedCommand,  // a valid (harmless) clear-abort, then the same bytes again
   kWallClockJump,    // a valid command whose time is off by jump_s (the wall clock jumped)  params: jump_s
   kCpuHog,           // real time only: threads that spin                  params: threads
+  kPromBad,          // the MS5837 answers a bad PROM (at start: at_s 0)    params: mode (crc | zeros)
 };
 
 const char* to_string(FaultKind k);
@@ -53,7 +54,7 @@ struct Fault {
   FaultTarget target = FaultTarget::kNone;
   double value = 0.0;       // the kind's main parameter in SI (Pa, rad/s, T, V, s, probability)
   double value2 = 0.0;      // a second one (imu_spike: accel m/s^2)
-  int count = 0;            // probe, count, per_step, threads, stuck byte
+  int count = 0;            // probe, count, per_step, threads, stuck byte, PROM mode (0 crc, 1 zeros)
   int line = 0;             // in the scenario file, for messages
 };
 

@@ -43,6 +43,7 @@ class HilWorld {
   drivers::CanBus& can_host() { return nodes_.host_port(); }
   drivers::SimActuatorNodes& nodes() { return nodes_; }
   drivers::I2cSimBus& i2c_sim() { return i2c_; }
+  drivers::Ms5837Emulator& pressure_chip() { return ms_; }
   // Fault injection: the truth offsets, and an injector advance_to() runs (not owned; null: none).
   HilSensorOffsets& sensor_offsets() { return offsets_; }
   void set_fault_injector(FaultInjector* injector) { faults_ = injector; }

@@ -154,6 +154,43 @@ TEST(FaultInjection, ShortImuSpikeIsRiddenOut) {
   }
 }
 
+// A PROM that fails at start (CRC wrong, or all zeros that pass CRC-4): the driver refuses it and
+// retries; while it has no depth the vehicle does not leave the surface (before, the autostart
+// dived on the estimate alone), and once the chip answers a good PROM the mission flies. (A
+// pressure sensor stale for the supervisor's 5 s persistence aborts even at the surface.)
+TEST(FaultInjection, BadPromAtStartKeepsTheVehicleUpUntilAGoodOneIsRead) {
+  for (const char* mode : {"crc", "zeros"}) {
+    SCOPED_TRACE(mode);
+    for (double duration : {0.0, 2.0}) {
+      const std::string dir = testing::temp_dir("prom");
+      const std::string plan = dir + "/faults.yaml";
+      std::ofstream(plan) << "faults:\n  - {kind: prom_bad, at_s: 0, duration_s: " << duration
+                          << ", params: {mode: " << mode << "}}\n";
+      RuntimeOptions o;
+      o.lockstep = true;
+      o.quiet = true;
+      o.faults_file = plan;
+      Runtime rt(testing::hil_config(dir, testing::test_lcm_url(44)), o);
+      rt.begin();
+      double max_depth = 0.0;
+      bool descended = false;
+      for (int i = 0; i < 200 * 50; ++i) {
+        rt.lockstep_tick();
+        max_depth = std::max(max_depth, rt.world()->plant().state().position.z());
+        descended = descended || rt.last_outputs().control.mission.mode == controller::MissionMode::kDescend;
+      }
+      rt.end();
+      if (duration == 0.0) {
+        EXPECT_FALSE(descended) << "dived without a depth sensor";
+        EXPECT_LT(max_depth, 3.0);  // the start transient only: it floats down until the pump is full
+      } else {
+        EXPECT_GT(max_depth, 10.0) << "the mission did not fly after the good PROM";
+        EXPECT_FALSE(rt.last_outputs().control.aborted);
+      }
+    }
+  }
+}
+
 TEST(FaultInjection, ShortNackBurstIsRiddenOut) {
   const Outcome o = fly_with("{kind: i2c_nack_burst, at_s: 60, duration_s: 1, params: {device: pressure, count: 5}}",
                              90.0);

@@ -84,6 +84,14 @@ def draw(kind, rng: random.Random, t_min, t_max):
     elif kind == "wall_clock_jump":
         p = {"jump_s": rng.choice([-1, 1]) * round(rng.uniform(120.0, 86400.0), 1)}
         exp = "nominal"
+    elif kind == "prom_bad":
+        # At start, before the driver reads the PROM: for 1-3 s (the driver's retry after its
+        # 0.5 s backoff reads the good one and the mission flies; 5 s stale would abort), or for
+        # the whole run (no depth: the vehicle must not leave the surface).
+        at = 0.0
+        p = {"mode": rng.choice(["crc", "zeros"])}
+        dur = rng.choice([round(rng.uniform(1.0, 3.0), 1), 0.0])
+        exp = "nominal" if dur > 0 else "either"
     elif kind == "cpu_hog":
         p = {"threads": rng.randint(1, 4)}
         dur = round(rng.uniform(1.0, 10.0), 1)
@@ -99,7 +107,7 @@ def draw(kind, rng: random.Random, t_min, t_max):
 KINDS = [
     # What the supervisor must catch first, then the buses, then the command channel.
     "leak", "pressure_stop", "imu_stop", "imu_freeze", "actuator_stall", "actuator_silent", "battery_sag",
-    "i2c_hung", "i2c_nack_burst", "i2c_bit_flips", "pressure_spike", "imu_spike", "mag_bad",
+    "i2c_hung", "i2c_nack_burst", "i2c_bit_flips", "pressure_spike", "imu_spike", "mag_bad", "prom_bad",
     "can_bus_off", "can_disconnect",
     "malformed_command", "forged_command", "replayed_command", "wall_clock_jump",
     "cpu_hog",
