@@ -5,6 +5,9 @@
 // side is PlantServer (plant_server.h). Everything above the buses is the code the vehicle runs.
 #include <cstdint>
 
+#include "drivers/can/can_frame.h"
+#include "glider_msgs/hil_can_frame_t.hpp"
+
 namespace glider::firmware::hil_bridge {
 
 inline constexpr const char* kI2cRequest = "HIL_I2C_REQUEST";   // hil_i2c_request_t, gliderd -> plant
@@ -16,5 +19,10 @@ inline constexpr const char* kGps = "HIL_GPS";                  // gps_t, the si
 // A random, non-zero id per bus client (a port ignores its own frames, a client the replies to
 // others). Two clients drawing the same id is a 1 in 2^31 chance per pair.
 std::int32_t random_client_id();
+
+// A CAN frame as it travels (hil_can_frame_t) and back. from_msg is false for what no bus can
+// carry (id or dlc out of range, negative fields).
+void to_msg(const drivers::CanFrame& f, std::int32_t sender, std::int64_t utime, glider_msgs::hil_can_frame_t& m);
+bool from_msg(const glider_msgs::hil_can_frame_t& m, drivers::CanFrame& f);
 
 }  // namespace glider::firmware::hil_bridge

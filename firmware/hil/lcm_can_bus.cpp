@@ -17,13 +17,8 @@ LcmCanBus::LcmCanBus(drivers::Clock& clock, const std::string& lcm_url)
 void LcmCanBus::on_frame(const lcm::ReceiveBuffer*, const std::string&, const glider_msgs::hil_can_frame_t* m) {
   if (m->sender == sender_) return;
   drivers::CanFrame f;
-  f.id = static_cast<std::uint32_t>(m->id);
-  f.extended = m->extended;
-  f.rtr = m->rtr;
-  f.dlc = static_cast<std::uint8_t>(m->dlc);
-  std::copy(m->data, m->data + 8, f.data.begin());
+  if (!hil_bridge::from_msg(*m, f)) return;  // not a frame a bus could carry
   f.timestamp_us = clock_.now_us();
-  if (!drivers::is_valid(f) || f.error) return;  // not a frame a bus could carry
   if (n_filters_ > 0 &&
       std::none_of(filters_.begin(), filters_.begin() + static_cast<std::ptrdiff_t>(n_filters_),
                    [&](const drivers::CanFilter& k) { return k.matches(f); }))
@@ -48,13 +43,7 @@ bool LcmCanBus::pop(drivers::CanFrame& out) {
 drivers::CanStatus LcmCanBus::send(const drivers::CanFrame& frame) {
   if (!drivers::is_valid(frame) || frame.error) return drivers::CanStatus::kInvalidFrame;
   glider_msgs::hil_can_frame_t m{};
-  m.utime = clock_.now_us();
-  m.sender = sender_;
-  m.id = static_cast<std::int32_t>(frame.id);
-  m.extended = frame.extended;
-  m.rtr = frame.rtr;
-  m.dlc = static_cast<std::int8_t>(frame.dlc);
-  std::copy(frame.data.begin(), frame.data.end(), m.data);
+  hil_bridge::to_msg(frame, sender_, clock_.now_us(), m);
   if (lcm_.publish(hil_bridge::kCanToPlant, &m) != 0) return drivers::CanStatus::kIoError;
   ++state_.tx_frames;
   return drivers::CanStatus::kOk;

@@ -65,12 +65,7 @@ void PlantServer::on_i2c(const lcm::ReceiveBuffer*, const std::string&, const gl
 void PlantServer::on_can(const lcm::ReceiveBuffer*, const std::string&, const glider_msgs::hil_can_frame_t* m) {
   if (m->sender == sender_) return;
   drivers::CanFrame f;
-  f.id = static_cast<std::uint32_t>(m->id);
-  f.extended = m->extended;
-  f.rtr = m->rtr;
-  f.dlc = static_cast<std::uint8_t>(m->dlc);
-  std::copy(m->data, m->data + 8, f.data.begin());
-  if (m->id < 0 || m->dlc < 0 || !drivers::is_valid(f)) {
+  if (!hil_bridge::from_msg(*m, f)) {
     ++counters_.can_refused;
     return;
   }
@@ -87,13 +82,7 @@ void PlantServer::step_world(std::int64_t now_us) {
   while (world_.can_host().receive(f) == drivers::CanStatus::kOk) {
     if (f.error) continue;
     glider_msgs::hil_can_frame_t m{};
-    m.utime = now_us;
-    m.sender = sender_;
-    m.id = static_cast<std::int32_t>(f.id);
-    m.extended = f.extended;
-    m.rtr = f.rtr;
-    m.dlc = static_cast<std::int8_t>(f.dlc);
-    std::copy(f.data.begin(), f.data.end(), m.data);
+    hil_bridge::to_msg(f, sender_, now_us, m);
     lcm_.publish(hil_bridge::kCanFromPlant, &m);
     ++counters_.can_from_nodes;
   }

@@ -7,6 +7,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,17 +79,23 @@ struct Outcome {
   double abort_after_fault_s = -1.0;
 };
 
-// Flies the test mission in lockstep with one fault at t = 60 s (the vehicle is diving) and
-// returns the first abort.
-Outcome fly_with(const std::string& fault_yaml, double max_s = 120.0) {
-  const std::string dir = testing::temp_dir("fault");
+// A lockstep runtime on the test mission in `dir` with the scenario `faults_yaml` (the text of
+// its `faults:` list).
+std::unique_ptr<Runtime> runtime_with(const std::string& dir, const std::string& faults_yaml, int lcm_offset) {
   const std::string plan = dir + "/faults.yaml";
-  std::ofstream(plan) << "faults:\n  - " << fault_yaml << "\n";
+  std::ofstream(plan) << "faults:\n" << faults_yaml;
   RuntimeOptions o;
   o.lockstep = true;
   o.quiet = true;
   o.faults_file = plan;
-  Runtime rt(testing::hil_config(dir, testing::test_lcm_url(40)), o);
+  return std::make_unique<Runtime>(testing::hil_config(dir, testing::test_lcm_url(lcm_offset)), o);
+}
+
+// Flies the test mission in lockstep with one fault at t = 60 s (the vehicle is diving) and
+// returns the first abort.
+Outcome fly_with(const std::string& fault_yaml, double max_s = 120.0) {
+  auto rtp = runtime_with(testing::temp_dir("fault"), "  - " + fault_yaml + "\n", 40);
+  Runtime& rt = *rtp;
   rt.begin();
   Outcome out;
   const int ticks = static_cast<int>(max_s * 50);
@@ -162,15 +169,11 @@ TEST(FaultInjection, BadPromAtStartKeepsTheVehicleUpUntilAGoodOneIsRead) {
   for (const char* mode : {"crc", "zeros"}) {
     SCOPED_TRACE(mode);
     for (double duration : {0.0, 2.0}) {
-      const std::string dir = testing::temp_dir("prom");
-      const std::string plan = dir + "/faults.yaml";
-      std::ofstream(plan) << "faults:\n  - {kind: prom_bad, at_s: 0, duration_s: " << duration
-                          << ", params: {mode: " << mode << "}}\n";
-      RuntimeOptions o;
-      o.lockstep = true;
-      o.quiet = true;
-      o.faults_file = plan;
-      Runtime rt(testing::hil_config(dir, testing::test_lcm_url(44)), o);
+      auto rtp = runtime_with(testing::temp_dir("prom"),
+                              "  - {kind: prom_bad, at_s: 0, duration_s: " + std::to_string(duration) +
+                                  ", params: {mode: " + mode + "}}\n",
+                              44);
+      Runtime& rt = *rtp;
       rt.begin();
       double max_depth = 0.0;
       bool descended = false;
@@ -206,20 +209,15 @@ namespace {
 // Every fault of the scenario is in the flight log: applied, and removed when its duration ends.
 TEST(FaultInjection, EveryFaultAppliedAndRemovedIsInTheFlightLog) {
   const std::string dir = testing::temp_dir("faultlog");
-  const std::string plan = dir + "/faults.yaml";
-  std::ofstream(plan) << "faults:\n"
-                         "  - {kind: i2c_nack_burst, at_s: 5, params: {device: imu, count: 3}}\n"
-                         "  - {kind: pressure_spike, at_s: 6, duration_s: 1, params: {delta_pa: 5000}}\n"
-                         "  - {kind: battery_sag, at_s: 6, duration_s: 2, params: {volts: 0.5}}\n";
-  RuntimeOptions o;
-  o.lockstep = true;
-  o.quiet = true;
-  o.faults_file = plan;
   {
-    Runtime rt(testing::hil_config(dir, testing::test_lcm_url(41)), o);
-    rt.begin();
-    for (int i = 0; i < 10 * 50; ++i) rt.lockstep_tick();
-    rt.end();
+    auto rt = runtime_with(dir,
+                           "  - {kind: i2c_nack_burst, at_s: 5, params: {device: imu, count: 3}}\n"
+                           "  - {kind: pressure_spike, at_s: 6, duration_s: 1, params: {delta_pa: 5000}}\n"
+                           "  - {kind: battery_sag, at_s: 6, duration_s: 2, params: {volts: 0.5}}\n",
+                           41);
+    rt->begin();
+    for (int i = 0; i < 10 * 50; ++i) rt->lockstep_tick();
+    rt->end();
   }
   lcm::LogFile log(dir + "/run.lcmlog", "r");
   ASSERT_TRUE(log.good());
