@@ -53,6 +53,7 @@ Telemetry::Telemetry(const RuntimeConfig& config, const model::VehicleParams& ve
       auth_(std::move(authenticator)),
       run_config_(std::move(run_config)) {
   if (!lcm_.good()) throw std::runtime_error("LCM: cannot open " + config.telemetry.lcm_url);
+  lockstep_ = run_config_.mode == "hil-lockstep";
   if (config.log.enabled) {
     log_ = std::make_unique<FlightLog>(config.log.folder, config.log.name, config.log.rotate_bytes,
                                        config.log.flush_interval_s);
@@ -136,6 +137,19 @@ void Telemetry::emit(const char* channel, const Msg& m, std::int64_t utime, bool
   const int n = m.getEncodedSize();
   if (buf_.size() < static_cast<std::size_t>(n)) buf_.resize(static_cast<std::size_t>(n));
   m.encode(buf_.data(), 0, n);
+  if (publish && lockstep_) {
+    // Lockstep runs hundreds of times faster than real time: every record on the network would
+    // only fill the receive buffers of this host's LCM sockets (gliderd's own included, where the
+    // commands arrive). A viewer gets each channel at most every 20 ms of wall time; events,
+    // command answers and faults always; the flight log everything.
+    const std::string ch(channel);
+    const bool always = ch == "GLIDER_COMMAND_ACK" || ch == "GLIDER_SUPERVISOR_EVENT" || ch == "HIL_FAULT" ||
+                        ch == "GLIDER_RUN_CONFIG";
+    const std::int64_t now = mono_us();
+    auto it = last_wall_publish_us_.try_emplace(ch, INT64_MIN / 2).first;
+    if (!always && now - it->second < 20000) publish = false;
+    if (publish) it->second = now;
+  }
   if (publish) {
     lcm_.publish(channel, buf_.data(), static_cast<unsigned int>(n));
     std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -154,7 +168,11 @@ void Telemetry::thread_main() {
       ring_.pop();
       any = true;
     }
-    lcm_.handleTimeout(any ? 0 : 2);
+    // Every datagram waiting, not one a pass: on a busy group (this host's telemetry comes back on
+    // the same socket) one a pass lets the kernel's buffer fill and drop the commands.
+    if (lcm_.handleTimeout(any ? 0 : 2) > 0)
+      for (int k = 0; k < 1024 && lcm_.handleTimeout(0) > 0; ++k) {
+      }
     if (log_) {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       log_stats_ = log_->stats();

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -98,6 +99,8 @@ class Telemetry {
   std::int32_t last_health_mode_ = -1;
   std::int32_t last_abort_reason_ = -1;
   std::int64_t latest_tick_utime_ = 0;
+  bool lockstep_ = false;                                   // run_config_.mode "hil-lockstep"
+  std::map<std::string, std::int64_t> last_wall_publish_us_;  // lockstep: per channel
   // Loop statistics over the current second.
   double lat_max_ = 0.0, lat_sum_ = 0.0, comp_max_ = 0.0, comp_sum_ = 0.0;
   std::int64_t stat_n_ = 0;

@@ -79,12 +79,14 @@ TEST(RuntimeHil, TelemetryArrivesOverUdpmOnLoopback) {
   std::thread t([&] {
     while (!done) rx.handleTimeout(20);
   });
+  const auto t0 = std::chrono::steady_clock::now();
   {
     Runtime rt(testing::hil_config(dir, url), lockstep());
     rt.begin();
     for (int i = 0; i < 50 * 30; ++i) rt.lockstep_tick();  // 30 s
     rt.end();
   }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   done = true;
   t.join();
@@ -92,9 +94,9 @@ TEST(RuntimeHil, TelemetryArrivesOverUdpmOnLoopback) {
                          "GLIDER_ESTIMATOR_HEALTH", "GLIDER_MISSION", "GLIDER_HEALTH", "GLIDER_LOOP",
                          "GLIDER_TRUTH", "GLIDER_RUN_CONFIG"})
     EXPECT_GT(l.counts[ch], 0) << ch << " never arrived";
-  // 10 Hz estimate over 30 s simulated, sent in a fraction of a second of lockstep: the receiving
-  // socket's buffer may overflow in the burst (UDP), but a good part must arrive.
-  EXPECT_GT(l.counts["GLIDER_ESTIMATE"], 30);
+  // Lockstep publishes each channel at most every 20 ms of wall time (the log has every record):
+  // 30 s simulated in a fraction of a second must not flood the host's sockets.
+  EXPECT_LE(l.counts["GLIDER_ESTIMATE"], static_cast<int>(wall_s / 0.02) + 2) << wall_s << " s wall";
   // Tick inputs and outputs go to the log only.
   EXPECT_EQ(l.counts["GLIDER_TICK_INPUTS"], 0);
 }
