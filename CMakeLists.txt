@@ -17,6 +17,7 @@ set(GLIDER_PYTHON "" CACHE FILEPATH "Python of the project venv, for the Python 
 
 include(cmake/GliderDeps.cmake)
 include(cmake/GliderTargets.cmake)
+include(cmake/GliderFuzz.cmake)
 
 enable_testing()
 

@@ -1,0 +1,15 @@
+# Test mission for the runtime tests (tests/firmware): autostart, three yos between 3 and 30 m
+# heading east, then one surfacing. UPPGlider. Format: docs/controller.md.
+name: runtime-test
+autostart: true
+surfacing: {depth: 1.0, gps_fix_timeout: 60, interval: 30}
+abort:
+  max_depth: 40
+  max_dive_time: 1500
+  max_mission_time: 1800
+  stall_time: 120
+  min_battery_voltage: 13.0
+  max_loop_overruns: 10
+  operator_link_timeout: 0
+legs:
+  - {dive_depth: 30, climb_depth: 3, glide_angle_deg: 25, net_buoyancy: 0.2, heading_deg: 90, yos: 3}

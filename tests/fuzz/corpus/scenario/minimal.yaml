@@ -1,0 +1,2 @@
+duration: 10
+step: 0.01

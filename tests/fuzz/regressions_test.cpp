@@ -1,0 +1,75 @@
+// The fuzz harnesses (tests/fuzz/*_fuzz.cpp) built with the normal compiler and flags, their entry
+// points renamed glider_fuzz_<name>: every seed in corpus/<name>/ and every input of
+// corpus/regressions/<name>/ (each a finding of the fuzzers, fixed since; docs/fuzzing.md) must
+// go through its harness cleanly -- refused the parser's documented way or taken, every promise
+// the harness checks kept (a broken one aborts the test binary).
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#define GLIDER_FUZZ_HARNESS(name) extern "C" int glider_fuzz_##name(const std::uint8_t*, std::size_t);
+GLIDER_FUZZ_HARNESS(lcm_command)
+GLIDER_FUZZ_HARNESS(runtime_config)
+GLIDER_FUZZ_HARNESS(mission)
+GLIDER_FUZZ_HARNESS(vehicle_file)
+GLIDER_FUZZ_HARNESS(scenario)
+GLIDER_FUZZ_HARNESS(can_status)
+GLIDER_FUZZ_HARNESS(candump)
+GLIDER_FUZZ_HARNESS(sensor_registers)
+
+namespace {
+
+namespace fs = std::filesystem;
+using Harness = int (*)(const std::uint8_t*, std::size_t);
+
+struct Target {
+  const char* name;
+  Harness run;
+};
+const Target kTargets[] = {
+    {"lcm_command", glider_fuzz_lcm_command},   {"runtime_config", glider_fuzz_runtime_config},
+    {"mission", glider_fuzz_mission},           {"vehicle_file", glider_fuzz_vehicle_file},
+    {"scenario", glider_fuzz_scenario},         {"can_status", glider_fuzz_can_status},
+    {"candump", glider_fuzz_candump},           {"sensor_registers", glider_fuzz_sensor_registers},
+};
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs every file under dir through the harness; returns how many.
+int run_all(const fs::path& dir, Harness run) {
+  int n = 0;
+  if (!fs::is_directory(dir)) return 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::vector<std::uint8_t> bytes = read_bytes(e.path());
+    SCOPED_TRACE(e.path().string());
+    EXPECT_EQ(run(bytes.data(), bytes.size()), 0);
+    ++n;
+  }
+  return n;
+}
+
+const fs::path kCorpus = fs::path(GLIDER_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
+
+TEST(FuzzSeeds, EveryTargetHasSeedsAndEachRunsCleanly) {
+  for (const Target& t : kTargets) {
+    SCOPED_TRACE(t.name);
+    EXPECT_GE(run_all(kCorpus / t.name, t.run), 2) << "a target without seeds starts from nothing";
+  }
+}
+
+TEST(FuzzRegressions, EveryFindingRunsCleanly) {
+  int n = 0;
+  for (const Target& t : kTargets) n += run_all(kCorpus / "regressions" / t.name, t.run);
+  // Each regressions/<name>/ folder also has a gtest of its own naming the fix (see below).
+  SUCCEED() << n << " regression inputs";
+}
+
+}  // namespace
