@@ -3,6 +3,7 @@
 // corpus/regressions/<name>/ (each a finding of the fuzzers, fixed since; docs/fuzzing.md) must
 // go through its harness cleanly -- refused the parser's documented way or taken, every promise
 // the harness checks kept (a broken one aborts the test binary).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -10,6 +11,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "firmware/telemetry/lcm_decode.h"
+#include "glider_msgs/estimate_t.hpp"
+#include "glider_msgs/tick_outputs_t.hpp"
 
 #define GLIDER_FUZZ_HARNESS(name) extern "C" int glider_fuzz_##name(const std::uint8_t*, std::size_t);
 GLIDER_FUZZ_HARNESS(lcm_command)
@@ -70,6 +75,38 @@ TEST(FuzzRegressions, EveryFindingRunsCleanly) {
   for (const Target& t : kTargets) n += run_all(kCorpus / "regressions" / t.name, t.run);
   // Each regressions/<name>/ folder also has a gtest of its own naming the fix (see below).
   SUCCEED() << n << " regression inputs";
+}
+
+// lcm_command, regressions/lcm_command/estimate_array_length_2e9: a 200-byte estimate_t whose
+// n_states said 606 million made lcm-gen 1.3.1's decoder allocate 4.8 GB before it found the
+// bytes missing (a corrupt flight log would take glider-ident or glider-replay down). The length
+// must be refused against the bytes left before anything is allocated (tools/msgs/bound_arrays.cmake).
+template <typename Msg>
+void expect_long_array_refused_before_allocation() {
+  Msg m;
+  m.n_states = 3;
+  m.covariance_diagonal = {1.0, 2.0, 3.0};
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  ASSERT_EQ(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  // The length field: big-endian 3 followed by the big-endian 1.0 of the first element.
+  const std::uint8_t pattern[] = {0, 0, 0, 3, 0x3F, 0xF0, 0, 0, 0, 0, 0, 0};
+  const auto at = std::search(bytes.begin(), bytes.end(), std::begin(pattern), std::end(pattern));
+  ASSERT_NE(at, bytes.end());
+  for (const std::int32_t n : {1'000'000, 0x7FFFFFFF, -5}) {
+    at[0] = static_cast<std::uint8_t>(static_cast<std::uint32_t>(n) >> 24);
+    at[1] = static_cast<std::uint8_t>(static_cast<std::uint32_t>(n) >> 16);
+    at[2] = static_cast<std::uint8_t>(static_cast<std::uint32_t>(n) >> 8);
+    at[3] = static_cast<std::uint8_t>(static_cast<std::uint32_t>(n));
+    Msg back;
+    EXPECT_LT(back.decode(bytes.data(), 0, static_cast<int>(bytes.size())), 0) << n;
+    EXPECT_EQ(back.covariance_diagonal.capacity(), 0u) << n << ": allocated before the check";
+    EXPECT_FALSE(glider::firmware::decode_exactly(back, bytes.data(), static_cast<int>(bytes.size())));
+  }
+}
+
+TEST(FuzzRegressions, LcmArrayLengthBeyondTheMessageIsRefusedBeforeAllocating) {
+  expect_long_array_refused_before_allocation<glider_msgs::estimate_t>();
+  expect_long_array_refused_before_allocation<glider_msgs::tick_outputs_t>();
 }
 
 }  // namespace

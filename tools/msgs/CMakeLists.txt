@@ -14,7 +14,8 @@ endforeach()
 
 add_custom_command(OUTPUT ${cpp_out}
   COMMAND ${LCM_GEN} --cpp --cpp-hpath ${gen}/cpp ${lcm_files}
-  DEPENDS ${lcm_files} COMMENT "lcm-gen C++ types" VERBATIM)
+  COMMAND ${CMAKE_COMMAND} -DDIR=${gen}/cpp/glider_msgs -P ${CMAKE_CURRENT_SOURCE_DIR}/bound_arrays.cmake
+  DEPENDS ${lcm_files} ${CMAKE_CURRENT_SOURCE_DIR}/bound_arrays.cmake COMMENT "lcm-gen C++ types" VERBATIM)
 add_custom_command(OUTPUT ${py_out} ${gen}/python/glider_msgs/__init__.py
   COMMAND ${LCM_GEN} --python --ppath ${gen}/python ${lcm_files}
   DEPENDS ${lcm_files} COMMENT "lcm-gen Python types" VERBATIM)
