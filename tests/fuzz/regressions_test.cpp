@@ -4,6 +4,8 @@
 // go through its harness cleanly -- refused the parser's documented way or taken, every promise
 // the harness checks kept (a broken one aborts the test binary).
 #include <algorithm>
+#include <climits>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/telemetry/lcm_decode.h"
+#include "glider_msgs/command_t.hpp"
 #include "glider_msgs/estimate_t.hpp"
 #include "glider_msgs/tick_outputs_t.hpp"
 
@@ -107,6 +110,32 @@ void expect_long_array_refused_before_allocation() {
 TEST(FuzzRegressions, LcmArrayLengthBeyondTheMessageIsRefusedBeforeAllocating) {
   expect_long_array_refused_before_allocation<glider_msgs::estimate_t>();
   expect_long_array_refused_before_allocation<glider_msgs::tick_outputs_t>();
+}
+
+// lcm_command, regressions/lcm_command/command_string_length_int32_min: a command_t whose
+// argument length (NUL included, so >= 1 in any real message) was INT32_MIN made lcm-gen 1.3.1's
+// decoder compute INT32_MIN - 1 (a signed overflow, UBSan), and a length of 0 or -1 threw
+// std::length_error out of decode(). Each must be a plain refusal, -1.
+TEST(FuzzRegressions, LcmStringLengthBelowOneIsRefusedWithoutThrowing) {
+  glider_msgs::command_t m;
+  m.utime = 1;
+  m.counter = 2;
+  m.command = 3;
+  m.argument = "abc";
+  std::memset(m.mac, 0, sizeof m.mac);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  ASSERT_EQ(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  // Layout: hash 8, utime 8, counter 8, command 4, then the argument's length (big-endian 4).
+  const std::size_t at = 28;
+  ASSERT_EQ(bytes[at + 3], 4);  // "abc" and its NUL
+  for (const std::int32_t n : {static_cast<std::int32_t>(INT32_MIN), -1, 0}) {
+    const auto u = static_cast<std::uint32_t>(n);
+    for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(u >> (24 - 8 * i));
+    glider_msgs::command_t back;
+    int r = 0;
+    EXPECT_NO_THROW(r = back.decode(bytes.data(), 0, static_cast<int>(bytes.size()))) << n;
+    EXPECT_LT(r, 0) << n;
+  }
 }
 
 }  // namespace

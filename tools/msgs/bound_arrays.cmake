@@ -1,8 +1,11 @@
-# Run after lcm-gen --cpp: lcm-gen 1.3.1's decoders resize a variable-length array to the length
-# read from the message before checking that the bytes are there, so a 200-byte corrupt message
-# with a length of 2^31 - 1 allocates and zero-fills 16 GiB (found by tests/fuzz, lcm_command;
-# docs/fuzzing.md). Every element takes at least one byte, so a length beyond the bytes left, or a
-# negative one, is refused (-1, as any other decode error) before the resize.
+# Run after lcm-gen --cpp, two fixes to lcm-gen 1.3.1's decoders (found by tests/fuzz,
+# lcm_command; docs/fuzzing.md), each refusing the message (-1, as any other decode error):
+# - a variable-length array is resized to the length read from the message before the bytes are
+#   checked, so a 200-byte corrupt message with a length of 2^31 - 1 allocates and zero-fills
+#   16 GiB: every element takes at least one byte, so a length beyond the bytes left, or a
+#   negative one, is refused before the resize;
+# - a string's length (its NUL included, so >= 1) of 0 or less was taken: INT32_MIN - 1 is a
+#   signed overflow, other values threw std::length_error out of decode().
 # Usage: cmake -DDIR=<gen>/cpp/glider_msgs -P bound_arrays.cmake
 file(GLOB headers ${DIR}/*.hpp)
 foreach(h ${headers})
@@ -11,6 +14,10 @@ foreach(h ${headers})
     "if\\(this->([A-Za-z0-9_]+)\\) {\n( +)this->([A-Za-z0-9_]+)\\.resize\\(this->([A-Za-z0-9_]+)\\);"
     "if(this->\\1) {\n\\2if(this->\\1 < 0 || this->\\1 > maxlen - pos) return -1;\n\\2this->\\3.resize(this->\\4);"
     patched "${text}")
+  string(REGEX REPLACE
+    "if\\(__([A-Za-z0-9_]+)_len__ > maxlen - pos\\) return -1;"
+    "if(__\\1_len__ <= 0 || __\\1_len__ > maxlen - pos) return -1;"
+    patched "${patched}")
   if(NOT patched STREQUAL text)
     file(WRITE ${h} "${patched}")
   endif()
