@@ -244,6 +244,8 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
 
   std::set<std::string> seen;
   for (const auto& kv : node) {
+    // A complex key ("? [a]") has no name; as<std::string>() would throw a bare yaml-cpp error.
+    if (!kv.first.IsScalar()) fail(file, kv.first.Mark(), "estimator", "a key must be a plain name, not a list or a mapping");
     const std::string key = kv.first.as<std::string>();
     const YAML::Mark mark = kv.first.Mark();
     if (!seen.insert(key).second) fail(file, mark, key, "duplicate key");

@@ -25,6 +25,10 @@ void YamlFields::only(std::initializer_list<const char*> known) const {
   if (!node_.IsMap()) return;
   std::set<std::string> seen;
   for (const auto& kv : node_) {
+    // A YAML complex key ("? [a, b]" or "? {a: 1}") has no name: as<std::string>() would throw
+    // yaml-cpp's bare conversion error past the file and line.
+    if (!kv.first.IsScalar())
+      fail_at(kv.first, prefix_.empty() ? "<top>" : prefix_, "a key must be a plain name, not a list or a mapping");
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
     for (const char* n : known) ok = ok || k == n;

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "firmware/config/runtime_config.h"
 #include "firmware/telemetry/lcm_decode.h"
 #include "glider_msgs/command_t.hpp"
 #include "glider_msgs/estimate_t.hpp"
@@ -135,6 +136,50 @@ TEST(FuzzRegressions, LcmStringLengthBelowOneIsRefusedWithoutThrowing) {
     int r = 0;
     EXPECT_NO_THROW(r = back.decode(bytes.data(), 0, static_cast<int>(bytes.size()))) << n;
     EXPECT_LT(r, 0) << n;
+  }
+}
+
+// lcm_command, regressions/lcm_command/mission_status_nul_in_string: LCM strings are C strings
+// on the wire (strlen() bytes, then a NUL), but the decoder took a NUL inside the string and
+// ignored the terminator, so the message did not re-encode to its own bytes and a path read from
+// it would end early for open() but not in the log. Both are refused now.
+TEST(FuzzRegressions, LcmStringWithANulInsideOrNoTerminatorIsRefused) {
+  glider_msgs::command_t m;
+  m.command = 5;
+  m.argument = "/a/b";
+  std::memset(m.mac, 0, sizeof m.mac);
+  std::vector<std::uint8_t> good(static_cast<std::size_t>(m.getEncodedSize()));
+  ASSERT_EQ(m.encode(good.data(), 0, static_cast<int>(good.size())), static_cast<int>(good.size()));
+  const std::size_t text = 32;  // after hash 8, utime 8, counter 8, command 4, length 4
+  ASSERT_EQ(good[text], '/');
+  glider_msgs::command_t back;
+  ASSERT_EQ(back.decode(good.data(), 0, static_cast<int>(good.size())), static_cast<int>(good.size()));
+  EXPECT_EQ(back.argument, "/a/b");
+  std::vector<std::uint8_t> inner = good;
+  inner[text + 2] = 0;  // "/a\0b"
+  EXPECT_LT(back.decode(inner.data(), 0, static_cast<int>(inner.size())), 0);
+  std::vector<std::uint8_t> unterminated = good;
+  unterminated[text + 4] = 'x';  // the terminator
+  EXPECT_LT(back.decode(unterminated.data(), 0, static_cast<int>(unterminated.size())), 0);
+}
+
+// runtime_config, regressions/runtime_config/complex_key_in_*.yaml: a YAML complex key
+// ("? [rate_hz]") in a config section threw yaml-cpp's bare "bad conversion" (no file, no key)
+// out of load_runtime_config, past gliderd's ConfigError handler (exit 2 with the file and line).
+TEST(FuzzRegressions, ConfigComplexKeyIsAConfigErrorNamingFileLineAndSection) {
+  const std::string head = "vehicle: v.yaml\nmission: m.yaml\n";
+  for (const char* section : {"loop", "sensors", "estimator"}) {
+    const std::string text = head + section + ":\n  ? [rate_hz]\n  : 50\n";
+    try {
+      glider::firmware::parse_runtime_config(text, "/etc/gliderd/g.yaml");
+      ADD_FAILURE() << section << ": taken";
+    } catch (const glider::firmware::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("/etc/gliderd/g.yaml:4"), std::string::npos) << what;
+      EXPECT_NE(what.find(section), std::string::npos) << what;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << section << ": not a ConfigError: " << e.what();
+    }
   }
 }
 

@@ -1,0 +1,5 @@
+vehicle: v.yaml
+mission: m.yaml
+estimator:
+  ? [a]
+  : 1
