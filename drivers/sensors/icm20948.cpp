@@ -528,7 +528,9 @@ int Icm20948::read_fifo() {
     smp.magnetic_field_t = last_field_t_;
     smp.mag_fresh = (out == 0) && fresh_mag;
     rotate_to_body(smp);
-    if (!plausible(smp, /*fresh_temperature=*/false)) {
+    // The temperature of the newest aux burst is checked on every record it is stamped on: with
+    // false here a die temperature out of range went out on every FIFO sample (tests/fuzz).
+    if (!plausible(smp, /*fresh_temperature=*/true)) {
       if (health_.state != Icm20948State::kRead) break;  // became faulty: reset
       continue;
     }

@@ -14,6 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include "drivers/sensors/icm20948.h"
+#include "drivers/sim/i2c_sim_bus.h"
+#include "drivers/sim/icm20948_emulator.h"
 #include "firmware/config/runtime_config.h"
 #include "firmware/telemetry/lcm_decode.h"
 #include "glider_msgs/command_t.hpp"
@@ -181,6 +184,43 @@ TEST(FuzzRegressions, ConfigComplexKeyIsAConfigErrorNamingFileLineAndSection) {
       ADD_FAILURE() << section << ": not a ConfigError: " << e.what();
     }
   }
+}
+
+// sensor_registers, regressions/sensor_registers/fifo_temperature_out_of_range: in FIFO mode the
+// die temperature comes from an aux burst every few polls and was stamped on the FIFO records
+// unchecked, so an ICM-20948 reading 130 degC handed out samples as valid (the burst mode refused
+// them: drivers/sensors/icm20948.h, plausibility). Every record it is stamped on is refused now.
+TEST(FuzzRegressions, Icm20948FifoSamplesWithATemperatureOutOfRangeAreRefused) {
+  using namespace glider::drivers;
+  ManualClock clock(5'000'000);
+  I2cSimBus bus(clock, I2cLatencyProfile::for_bridge(I2cBridge::kNative), 21);
+  Icm20948Emulator chip;
+  bus.attach(icm20948::kAddressLow, chip);
+  Icm20948Config cfg;
+  cfg.fifo = true;
+  Icm20948 imu(bus, clock, cfg);
+  const auto run = [&](int polls, double& max_temp) {
+    int got = 0;
+    for (int k = 0; k < polls; ++k) {
+      const int n = imu.poll();
+      for (int i = 0; i < n; ++i) max_temp = std::max(max_temp, imu.batch()[i].temperature_degc);
+      got += n;
+      clock.set_us(std::max(imu.next_due_us(), clock.now_us() + 10000));
+    }
+    return got;
+  };
+  double max_temp = -1e9;
+  ASSERT_GT(run(60, max_temp), 20) << "the premise: FIFO mode delivers samples";
+  ImuTruth hot;
+  hot.temperature_degc = 130.0;
+  chip.set_truth(hot);
+  max_temp = -1e9;
+  run(60, max_temp);
+  EXPECT_LE(max_temp, 85.0) << "a sample stamped with an out-of-range die temperature went out";
+  EXPECT_GT(imu.health().temperature_invalid, 0u);
+  chip.set_truth(ImuTruth{});
+  max_temp = -1e9;
+  EXPECT_GT(run(80, max_temp), 10) << "it recovers when the temperature does";
 }
 
 }  // namespace
