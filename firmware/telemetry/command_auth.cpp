@@ -156,8 +156,13 @@ CommandCheck CommandAuthenticator::check(const void* data, int size, std::int64_
     r.reason = "replayed counter (" + std::to_string(m.counter) + " <= " + std::to_string(last_counter_) + ")";
     return r;
   }
-  if (std::llabs(wall_now_us - m.utime) > max_age_us_) {
-    r.reason = "stale: sent " + std::to_string((wall_now_us - m.utime) / 1000000) + " s from now";
+  // The age without overflow: a utime near INT64_MIN or INT64_MAX (a sender's broken clock) made
+  // wall_now_us - utime a signed overflow (tests/fuzz); such a time is stale whatever its sign.
+  std::int64_t age_us = 0;
+  const bool impossible = __builtin_sub_overflow(wall_now_us, m.utime, &age_us);
+  if (impossible || age_us > max_age_us_ || age_us < -max_age_us_) {
+    r.reason = impossible ? "stale: sent at an impossible time (" + std::to_string(m.utime) + " us)"
+                          : "stale: sent " + std::to_string(age_us / 1000000) + " s from now";
     return r;
   }
   using K = controller::OperatorCommandKind;

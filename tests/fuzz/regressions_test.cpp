@@ -18,6 +18,7 @@
 #include "drivers/sim/i2c_sim_bus.h"
 #include "drivers/sim/icm20948_emulator.h"
 #include "firmware/config/runtime_config.h"
+#include "firmware/telemetry/command_auth.h"
 #include "firmware/telemetry/lcm_decode.h"
 #include "glider_msgs/command_t.hpp"
 #include "glider_msgs/estimate_t.hpp"
@@ -221,6 +222,41 @@ TEST(FuzzRegressions, Icm20948FifoSamplesWithATemperatureOutOfRangeAreRefused) {
   chip.set_truth(ImuTruth{});
   max_temp = -1e9;
   EXPECT_GT(run(80, max_temp), 10) << "it recovers when the temperature does";
+}
+
+// lcm_command, regressions/lcm_command/signed_command_utime_near_int64_min: the age check
+// computed wall_now - utime, a signed overflow (UBSan) for a signed command whose utime is near
+// INT64_MIN or INT64_MAX (a sender's broken clock). Such a command is stale; so is one just past
+// the age limit either way, and one inside it is taken. (Without UBSan the old code refused these
+// too, by the accident of the wrap-around: GLIDER_SANITIZE or the fuzzer shows the difference.)
+TEST(FuzzRegressions, CommandWithAnImpossibleTimeIsStaleWithoutOverflow) {
+  using namespace glider::firmware;
+  const CommandKey key(32, 0x5A);
+  char dir[] = "/tmp/glider-fuzz-regression-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string counter_file = std::string(dir) + "/counter";
+  CommandAuthenticator auth(key, counter_file, 600.0);
+  const std::int64_t now_us = 1'766'000'000'000'000;
+  std::int64_t counter = 0;
+  const auto check = [&](std::int64_t utime) {
+    glider_msgs::command_t m;
+    m.utime = utime;
+    m.counter = ++counter;
+    m.command = static_cast<std::int32_t>(CommandCode::kAbort);
+    sign_command(key, m);
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+    m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    return auth.check(bytes.data(), static_cast<int>(bytes.size()), now_us);
+  };
+  for (const std::int64_t t : {INT64_MIN, INT64_MIN + 1, -9'221'606'036'854'775'807LL, INT64_MAX}) {
+    const CommandCheck r = check(t);
+    EXPECT_FALSE(r.accepted) << t;
+    EXPECT_NE(r.reason.find("stale"), std::string::npos) << t << ": " << r.reason;
+  }
+  EXPECT_FALSE(check(now_us - 601'000'000).accepted);
+  EXPECT_FALSE(check(now_us + 601'000'000).accepted);
+  EXPECT_TRUE(check(now_us - 599'000'000).accepted);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
