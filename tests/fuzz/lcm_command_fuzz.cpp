@@ -147,7 +147,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   const glider::firmware::CommandCheck r = auth.check(msg.data(), n, wall_now_us);
-  if (mode == 0) GLIDER_FUZZ_CHECK(!r.accepted);  // nobody forges HMAC-SHA256 by mutation
+  if (mode == 0 && r.accepted) {
+    // Nobody forges HMAC-SHA256 by mutation: taken as received, it must carry the key's MAC
+    // already (the signed seeds do, and a mutation of their mode byte alone keeps it).
+    std::vector<std::uint8_t> resigned = msg;
+    sign_in_place(resigned);
+    GLIDER_FUZZ_CHECK(resigned == msg);
+  }
   if (r.accepted) {
     GLIDER_FUZZ_CHECK(r.counter > 0 && auth.last_counter() == r.counter);
     GLIDER_FUZZ_CHECK(persisted_counter() == r.counter);
