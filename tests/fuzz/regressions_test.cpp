@@ -248,7 +248,7 @@ TEST(FuzzRegressions, CommandWithAnImpossibleTimeIsStaleWithoutOverflow) {
     m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
     return auth.check(bytes.data(), static_cast<int>(bytes.size()), now_us);
   };
-  for (const std::int64_t t : {INT64_MIN, INT64_MIN + 1, -9'221'606'036'854'775'807LL, INT64_MAX}) {
+  for (const std::int64_t t : std::initializer_list<std::int64_t>{INT64_MIN, INT64_MIN + 1, -9'221'606'036'854'775'807, INT64_MAX}) {
     const CommandCheck r = check(t);
     EXPECT_FALSE(r.accepted) << t;
     EXPECT_NE(r.reason.find("stale"), std::string::npos) << t << ": " << r.reason;
