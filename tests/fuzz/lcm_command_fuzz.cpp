@@ -54,11 +54,22 @@ const CommandKey& key() {
   return k;
 }
 
+// A folder of its own per process on tmpfs (the counter is fsync'ed per accepted command),
+// removed at exit.
+char g_counter_dir[] = "/dev/shm/glider-fuzz-XXXXXX";
+
+void remove_counter_dir() {
+  const std::string dir = g_counter_dir;
+  ::unlink((dir + "/command.counter").c_str());
+  ::unlink((dir + "/command.counter.tmp").c_str());
+  ::rmdir(g_counter_dir);
+}
+
 const std::string& counter_file() {
   static const std::string path = [] {
-    char dir[] = "/dev/shm/glider-fuzz-XXXXXX";
-    if (::mkdtemp(dir) == nullptr) std::abort();
-    return std::string(dir) + "/command.counter";
+    if (::mkdtemp(g_counter_dir) == nullptr) std::abort();
+    std::atexit(remove_counter_dir);
+    return std::string(g_counter_dir) + "/command.counter";
   }();
   return path;
 }
