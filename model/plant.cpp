@@ -115,6 +115,7 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
   J_ = 0.5 * (params_.J_h + params_.J_h.transpose());
   J_.diagonal() -= Eigen::Vector3d(a.K_pdot, a.M_qdot, a.N_rdot);
   M_diag_ = M_.diagonal();
+  Mf_diag_ = Eigen::Vector3d(-a.X_udot, -a.Y_vdot, -a.Z_wdot);
   J_hw_ = J_ + params_.m_w * point_inertia(params_.r_w);
   I_b_ = point_inertia(params_.r_b);
   c_w_ = params_.m_w * params_.r_w;
@@ -230,14 +231,29 @@ void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const 
   //   T = (Jt w) x w + (M v) x v + c x (g_b - w x v) - m_bar r_p x a_p + T_hydro.
   // The same equations; one pass instead of three.
   const Eigen::Vector3d a_p = 2.0 * w.cross(s.r_p_dot) + r_p_ddot;
-  const Eigen::Vector3d P = Mv + mp.m_s * v + w.cross(mp.c);
-  Eigen::Vector3d F = P.cross(w) + (params_.m_h + mp.m_s - m_buoy) * g_b - params_.m_bar * a_p;
-  Eigen::Vector3d T = (mp.Jt * w).cross(w) + Mv.cross(v) + mp.c.cross(g_b - w.cross(v)) -
-                      params_.m_bar * s.r_p.cross(a_p);
+  const double m_net = params_.m_h + mp.m_s - m_buoy;
+  Eigen::Vector3d F, T, v_rel;
+  if (env_.still_water()) {
+    // v_rel = v without waiting for R (the hydrodynamics need not follow the attitude).
+    v_rel = v;
+    const Eigen::Vector3d P = Mv + mp.m_s * v + w.cross(mp.c);
+    F = P.cross(w) + m_net * g_b - params_.m_bar * a_p;
+    T = (mp.Jt * w).cross(w) + Mv.cross(v) + mp.c.cross(g_b - w.cross(v)) - params_.m_bar * s.r_p.cross(a_p);
+  } else {
+    // In a uniform current V_c (Fossen 2011, ch. 10, relative-velocity form) the rigid-body terms
+    // keep v and the fluid's take v_rel = v - v_c, v_c = R^T V_c: the fluid's impulse is M_f v_rel,
+    // and d/dt(R^T V_c) = -w x v_c puts -M_f (w x v_c) on the right (M_f v_dot stays in the mass
+    // matrix). The hull's m_h v x v vanishes, so the Munk moment is (M_f v_rel) x v_rel.
+    const Eigen::Vector3d v_c = R.transpose() * env_.current(z);
+    v_rel = v - v_c;
+    const Eigen::Vector3d Mf_vrel = Mf_diag_.cwiseProduct(v_rel);
+    const Eigen::Vector3d P = params_.m_h * v + Mf_vrel + mp.m_s * v + w.cross(mp.c);
+    F = P.cross(w) + m_net * g_b - params_.m_bar * a_p - Mf_diag_.cwiseProduct(w.cross(v_c));
+    T = (mp.Jt * w).cross(w) + Mf_vrel.cross(v_rel) + mp.c.cross(g_b - w.cross(v)) -
+        params_.m_bar * s.r_p.cross(a_p);
+  }
 
   if (switches_.hydrodynamics && frac > 0.0) {
-    // Still water: v_rel = v without waiting for R (the hydrodynamics need not follow the attitude).
-    const Eigen::Vector3d v_rel = env_.still_water() ? Eigen::Vector3d(v) : Eigen::Vector3d(v - R.transpose() * env_.current(z));
     const Wrench h =
         plant_hydro_wrench(v_rel, w, s.delta_r, params_.hydro, params_.added_mass, rho_ratio * frac, frac);
     F += h.force;

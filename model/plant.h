@@ -23,7 +23,13 @@
 // depth) and by rho(z) / nominal_density; the added
 // mass is kept at its submerged value (a simplification at the surface). While the hull crosses
 // the surface a heave damping (Environment::set_surface_heave_damping) stands in for wave radiation.
-// Eq. 21-22 use the velocity relative to the water (the current at the CB depth).
+// In a current the rigid-body terms above keep the inertial v (they are Galilean-invariant) and
+// the fluid's (added-mass) terms take the velocity through the water v_rel = v - v_c, v_c = R^T V_c
+// (Fossen 2011, ch. 10, relative-velocity form): M v in P becomes m_h v + M_f v_rel, F gains
+// -M_f (omega x v_c) (d/dt R^T V_c = -omega x v_c; M_f v_dot stays in the mass matrix) and the
+// Munk moment is (M_f v_rel) x v_rel. A vehicle in a uniform current therefore flies exactly as in
+// still water, carried along at V_c. The current is taken at the CB depth and its shear dV_c/dz
+// is neglected (no vorticity term): exact only for a depth-uniform current. Eq. 21-22 use v_rel too.
 // Attitude is a unit quaternion, renormalised after every step.
 // model/plant.cpp evaluates the point-mass sums above summed over the masses first (first moment
 // c = sum m_i r_i, linear impulse P = (M + m_s I) v + omega x c) and solves the 6x6 system through
@@ -163,6 +169,7 @@ class Plant {
   ModelSwitches switches_;
   Eigen::Matrix3d M_;         // m_h I + M_f (diagonal)
   Eigen::Vector3d M_diag_;    // its diagonal
+  Eigen::Vector3d Mf_diag_;   // M_f = diag(-X_udot, -Y_vdot, -Z_wdot): the fluid's part
   Eigen::Matrix3d J_;         // J_h + J_f
   Eigen::Matrix3d J_hw_;      // J plus the trim mass's point inertia -m_w r_w^ r_w^ (fixed)
   Eigen::Matrix3d I_b_;       // -r_b^ r_b^: the ballast's point inertia per kg (fixed position)

@@ -36,15 +36,10 @@ struct ClosedLoopOptions {
   double plant_dt = 0.02;
   double control_dt = 0.1;
   double max_speed = 0.8;  // m/s the RK4 step must stay stable for
-  Eigen::Vector3d current_ned = Eigen::Vector3d::Zero();
+  Eigen::Vector3d current_ned = Eigen::Vector3d::Zero();  // uniform, flown by the plant (m/s NED)
   double start_depth = 1.0;
   double start_heading = 0.0;
   double density = 1025.0;  // kg/m^3
-  // A uniform current is simulated exactly by Galilean invariance: the plant flies in still water
-  // (the water's frame) and the current's drift c t is added to the position. (The plant's own
-  // current, plant_current = true, puts the inertial velocity into the added-mass terms and makes a
-  // spurious Munk yaw moment that turns the vehicle into the current: docs/controller.md.)
-  bool plant_current = false;
   // Gaussian noise on the estimate (1 sigma; fixed seed: the run is repeatable).
   double noise_angle = 0.0;       // rad, on phi theta psi
   double noise_depth = 0.0;       // m, on z (and the measured depth)
@@ -74,7 +69,7 @@ class ClosedLoop {
     // Launched: the actuators already at the first dive's feed-forward.
     s.r_p = {m.legs.at(0).dive.r_p1, p.moving_mass.r_p2, p.moving_mass.r_p3};
     s.m_b = m.legs.at(0).dive.m_b;
-    if (o.plant_current) s.v = s.attitude.toRotationMatrix().transpose() * o.current_ned;  // drifting
+    s.v = s.attitude.toRotationMatrix().transpose() * o.current_ned;  // drifting with the water
     plant_.set_state(s);
     cmd_ = {s.r_p.x(), s.m_b, 0.0};
   }
@@ -91,7 +86,7 @@ class ClosedLoop {
     in.nav.euler = model::euler_from_quaternion(s.attitude);
     in.nav.velocity_body = s.v - R.transpose() * c;
     in.nav.omega_body = s.omega;
-    in.nav.current_ne = opt_.plant_current ? Eigen::Vector2d(c.head<2>()) : Eigen::Vector2d(opt_.current_ned.head<2>());
+    in.nav.current_ne = c.head<2>();
     in.nav.depth_rate = (R * s.v).z();
     in.nav.water_density = plant_.environment().density(s.position.z());
     if (opt_.noise_angle > 0.0 || opt_.noise_depth > 0.0 || opt_.noise_depth_rate > 0.0 || opt_.noise_velocity > 0.0) {
@@ -150,12 +145,8 @@ class ClosedLoop {
   }
 
   void command(OperatorCommandKind k) { next_command_.kind = k; }
-  // Position over the ground (NED, m): the plant's, plus the drift of a simulated current.
-  Eigen::Vector3d position() const {
-    Eigen::Vector3d p = plant_.state().position;
-    if (!opt_.plant_current) p += plant_.time() * Eigen::Vector3d(opt_.current_ned.x(), opt_.current_ned.y(), 0.0);
-    return p;
-  }
+  // Position over the ground (NED, m).
+  Eigen::Vector3d position() const { return plant_.state().position; }
   model::Plant& plant() { return plant_; }
   Autopilot& autopilot() { return autopilot_; }
 
@@ -170,7 +161,7 @@ class ClosedLoop {
   static model::Environment environment(const ClosedLoopOptions& o) {
     model::Environment env;
     env.set_density(o.density);
-    if (o.plant_current) env.set_current(o.current_ned);
+    if (o.current_ned.norm() > 0.0) env.set_current(o.current_ned);
     return env;
   }
   static model::IntegratorSettings settings(const ClosedLoopOptions& o) {

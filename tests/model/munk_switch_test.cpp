@@ -171,19 +171,32 @@ TEST(MunkSwitch, SwitchOffTotalMomentIsEq22PlusMunk) {
   }
 }
 
-// In a current the rigid body carries the Munk moment of its inertial velocity and the CFD
-// coefficients contain that of the velocity through the water: the switch removes the latter.
+// In a current the fluid's (added-mass) terms take the velocity through the water (model/plant.h),
+// so the plant's own Munk moment is (M_f v_rel) x v_rel and the switch cancels it exactly: the
+// total moment is eq. 22 of v_rel alone, the same as in still water at v = v_rel (Galilean
+// invariance; the hull's m_h v x v vanishes whatever v).
 TEST(MunkSwitch, InACurrentTheCancelledMunkMomentIsThatOfTheRelativeVelocity) {
   const VehicleParams p = bare_uppglider(true);
+  const Eigen::Vector3d current(0.1, -0.15, 0.0);
   Environment env = still_water(p.nominal_density, 0.0);
-  env.set_current(Eigen::Vector3d(0.1, -0.15, 0.0));
+  env.set_current(current);
   const Eigen::Vector3d v = flow_velocity(0.5, 4.0 * kDeg, 3.0 * kDeg);
   // Body attitude as in total_moment(): the current in body axes.
   const Eigen::Matrix3d R = quaternion_from_euler(0.0, -0.3, 0.7).toRotationMatrix();
-  const Eigen::Vector3d v_rel = v - R.transpose() * Eigen::Vector3d(0.1, -0.15, 0.0);
-  const Eigen::Vector3d expected = eq22_moment(p.hydro, v_rel) + munk(p.added_mass, v) - munk(p.added_mass, v_rel);
+  const Eigen::Vector3d v_rel = v - R.transpose() * current;
+  const Eigen::Vector3d expected = eq22_moment(p.hydro, v_rel);
   const Eigen::Vector3d total = total_moment(p, env, v);
-  EXPECT_LT((total - expected).norm(), 1e-12 * (1.0 + expected.norm()));
+  EXPECT_LT((total - expected).norm(), 1e-12 * (1.0 + expected.norm()))
+      << "total " << total.transpose() << " eq. 22 of v_rel " << expected.transpose();
+  const Eigen::Vector3d still = total_moment(p, still_water(p.nominal_density, 0.0), v_rel);
+  EXPECT_LT((total - still).norm(), 1e-12 * (1.0 + still.norm()));
+  // Switch off: eq. 22 plus the Munk moment of v_rel (not of the inertial v).
+  const VehicleParams off = bare_uppglider(false);
+  const Eigen::Vector3d total_off = total_moment(off, env, v);
+  const Eigen::Vector3d expected_off = eq22_moment(off.hydro, v_rel) + munk(off.added_mass, v_rel);
+  EXPECT_LT((total_off - expected_off).norm(), 1e-12 * (1.0 + expected_off.norm()));
+  // The current matters here: the inertial v's Munk moment is far from v_rel's.
+  EXPECT_GT((munk(p.added_mass, v) - munk(p.added_mass, v_rel)).norm(), 0.05 * expected.norm());
 }
 
 // ---------------------------------------------------------------------------------------------
