@@ -26,7 +26,6 @@ security:
   counter_file: ../../runs/command.counter
 hil:
   seed: 1
-  # No current by default: the plant's added-mass terms take the inertial velocity, not the
-  # velocity through the water, and turn the vehicle into a current (docs/runtime.md, not done).
-  current_ne: [0.0, 0.0]
+  # 0.1 m/s northward: across the demo mission's eastward heading (tools/missions/demo.yaml).
+  current_ne: [0.1, 0.0]
   plant_dt_s: 0.01
