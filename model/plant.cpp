@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -116,9 +117,8 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
   J_.diagonal() -= Eigen::Vector3d(a.K_pdot, a.M_qdot, a.N_rdot);
   M_diag_ = M_.diagonal();
   Mf_diag_ = Eigen::Vector3d(-a.X_udot, -a.Y_vdot, -a.Z_wdot);
-  J_hw_ = J_ + params_.m_w * point_inertia(params_.r_w);
   I_b_ = point_inertia(params_.r_b);
-  c_w_ = params_.m_w * params_.r_w;
+  set_fixed_masses(false);
   if (!(params_.nominal_density > 0.0) || !(params_.displaced_mass > 0.0) || !(params_.hull_diameter > 0.0))
     throw std::invalid_argument("Plant: displaced_mass, nominal_density and hull_diameter must be > 0");
   const auto& mm = params_.moving_mass;
@@ -126,21 +126,35 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
     throw std::invalid_argument("Plant: moving-mass velocity_time_constant must be > 0 and r_p1_max >= r_p1_min");
   state_.r_p = Eigen::Vector3d(std::clamp(0.0, mm.r_p1_min, mm.r_p1_max), mm.r_p2, mm.r_p3);
   state_.m_b = std::clamp(0.0, params_.pump.m_b_min, params_.pump.m_b_max);
-  // Mass matrix must be positive definite at the extremes of the internal-mass travel.
-  for (double rp1 : {mm.r_p1_min, mm.r_p1_max})
-    for (double mb : {params_.pump.m_b_min, params_.pump.m_b_max}) {
-      State s = state_;
-      s.r_p.x() = rp1;
-      s.m_b = mb;
-      Eigen::Matrix<double, 6, 6> A = mass_matrix(s);
-      Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(A);
-      if (llt.info() != Eigen::Success)
-        throw std::invalid_argument("Plant: the 6x6 mass matrix is not positive definite (check masses and m_b_min)");
-    }
+  const DropWeight& dw = params_.drop_weight;
+  if (dw.present() && !(dw.mass < params_.m_h && dw.volume >= 0.0 &&
+                        dw.volume * params_.nominal_density < params_.displaced_mass))
+    throw std::invalid_argument("Plant: the drop weight must be lighter than the hull and displace less than it");
   if (!(settings_.max_speed > 0.0)) throw std::invalid_argument("Plant: IntegratorSettings.max_speed must be > 0");
+  if (settings_.method == IntegratorMethod::kRk4 && !(settings_.dt_max > 0.0))
+    throw std::invalid_argument("Plant: IntegratorSettings.dt_max must be > 0");
+  // With the drop weight attached and (if it has one) released: the mass matrix must be positive
+  // definite at the extremes of the internal-mass travel, and the RK4 step stable.
+  stable_dt_at_max_speed_ = std::numeric_limits<double>::infinity();
+  for (bool released : {true, false}) {
+    if (released && !dw.present()) continue;
+    set_fixed_masses(released);
+    for (double rp1 : {mm.r_p1_min, mm.r_p1_max})
+      for (double mb : {params_.pump.m_b_min, params_.pump.m_b_max}) {
+        State s = state_;
+        s.r_p.x() = rp1;
+        s.m_b = mb;
+        Eigen::Matrix<double, 6, 6> A = mass_matrix(s);
+        Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(A);
+        if (llt.info() != Eigen::Success)
+          throw std::invalid_argument(std::string("Plant: the 6x6 mass matrix is not positive definite") +
+                                      (released ? " with the drop weight released" : "") +
+                                      " (check masses and m_b_min)");
+      }
+    if (settings_.method == IntegratorMethod::kRk4)
+      stable_dt_at_max_speed_ = std::min(stable_dt_at_max_speed_, rk4_stable_dt(settings_.max_speed));
+  }
   if (settings_.method == IntegratorMethod::kRk4) {
-    if (!(settings_.dt_max > 0.0)) throw std::invalid_argument("Plant: IntegratorSettings.dt_max must be > 0");
-    stable_dt_at_max_speed_ = rk4_stable_dt(settings_.max_speed);
     if (settings_.dt_max > stable_dt_at_max_speed_) {
       std::ostringstream os;
       os << "Plant: RK4 step dt_max = " << settings_.dt_max << " s is unstable for vehicle '" << params_.name
@@ -175,7 +189,7 @@ Plant::MassProperties Plant::mass_properties(const Eigen::Vector3d& r_p, double 
   // runs alongside the hydrodynamics and keeps the division for S^-1 off their path.
   MassProperties mp;
   const double m_bar = params_.m_bar;
-  mp.m_s = m_bar + params_.m_w + m_b;
+  mp.m_s = m_bar + m_fixed_ + m_b;
   const Eigen::Vector3d& Md = M_diag_;
   const Eigen::Vector3d d(1.0 / (Md.x() + mp.m_s), 1.0 / (Md.y() + mp.m_s), 1.0 / (Md.z() + mp.m_s));
   const Eigen::Vector3d c = m_bar * r_p + c_w_ + m_b * params_.r_b;
@@ -216,7 +230,7 @@ void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const 
   const Eigen::Vector3d g_b = env_.gravity() * R.row(2).transpose();  // g R^T k
   const double frac = env_.submerged_fraction(z, params_.hull_diameter);
   const double rho_ratio = env_.density(z) / params_.nominal_density;
-  const double m_buoy = params_.displaced_mass * rho_ratio * frac;
+  const double m_buoy = displaced_mass_ * rho_ratio * frac;
   const auto& v = s.v;
   const auto& w = s.omega;
   const Eigen::Vector3d Mv = M_diag_.cwiseProduct(v);
@@ -252,6 +266,10 @@ void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const 
     T = (mp.Jt * w).cross(w) + Mf_vrel.cross(v_rel) + mp.c.cross(g_b - w.cross(v)) -
         params_.m_bar * s.r_p.cross(a_p);
   }
+
+  // A released drop weight's volume no longer displaces water: its buoyancy (taken out of m_buoy)
+  // acted at its position, so the remaining buoyancy has a moment about the CB.
+  if (drop_weight_released_) T += (rho_ratio * frac) * void_moment_.cross(g_b);
 
   if (switches_.hydrodynamics && frac > 0.0) {
     const Wrench h =
@@ -559,6 +577,7 @@ double Plant::kinetic_energy() const {
   pm(params_.m_bar, s.r_p, s.r_p_dot);
   pm(params_.m_w, params_.r_w, Eigen::Vector3d::Zero());
   pm(s.m_b, params_.r_b, Eigen::Vector3d::Zero());
+  if (drop_weight_released_) pm(-params_.drop_weight.mass, params_.drop_weight.position, Eigen::Vector3d::Zero());
   return T;
 }
 
@@ -567,12 +586,17 @@ double Plant::potential_energy() const {
   const Eigen::Matrix3d R = s.attitude.toRotationMatrix();
   const double g = env_.gravity();
   const double z = s.position.z();
-  const double m_buoy = params_.displaced_mass * env_.density(z) / params_.nominal_density;
+  const double rho_ratio = env_.density(z) / params_.nominal_density;
+  const double m_buoy = displaced_mass_ * rho_ratio;
   double U = -g * (params_.m_h - m_buoy) * z;
   auto pm = [&](double m, const Eigen::Vector3d& r) { U -= g * m * (z + R.row(2).dot(r)); };
   pm(params_.m_bar, s.r_p);
   pm(params_.m_w, params_.r_w);
   pm(s.m_b, params_.r_b);
+  if (drop_weight_released_) {
+    pm(-params_.drop_weight.mass, params_.drop_weight.position);
+    U -= g * rho_ratio * R.row(2).dot(void_moment_);  // the missing buoyancy acted at r_d, not at the CB
+  }
   return U;
 }
 
@@ -585,6 +609,7 @@ Eigen::Vector3d Plant::linear_momentum_ned() const {
   pm(params_.m_bar, s.r_p, s.r_p_dot);
   pm(params_.m_w, params_.r_w, Eigen::Vector3d::Zero());
   pm(s.m_b, params_.r_b, Eigen::Vector3d::Zero());
+  if (drop_weight_released_) pm(-params_.drop_weight.mass, params_.drop_weight.position, Eigen::Vector3d::Zero());
   return s.attitude.toRotationMatrix() * P;
 }
 
@@ -597,9 +622,41 @@ Eigen::Vector3d Plant::angular_momentum_ned() const {
   pm(params_.m_bar, s.r_p, s.r_p_dot);
   pm(params_.m_w, params_.r_w, Eigen::Vector3d::Zero());
   pm(s.m_b, params_.r_b, Eigen::Vector3d::Zero());
+  if (drop_weight_released_) pm(-params_.drop_weight.mass, params_.drop_weight.position, Eigen::Vector3d::Zero());
   return s.attitude.toRotationMatrix() * Pi + s.position.cross(linear_momentum_ned());
 }
 
-double Plant::net_buoyancy() const { return params_.vehicle_mass(state_.m_b) - params_.displaced_mass; }
+double Plant::net_buoyancy() const {
+  return params_.vehicle_mass(state_.m_b) - (drop_weight_released_ ? params_.drop_weight.mass : 0.0) -
+         displaced_mass_;
+}
+
+void Plant::set_fixed_masses(bool released) {
+  // A released drop weight is the hull minus a point mass: a point mass of -m_d at r_d added to the
+  // fixed trim mass (every point-mass term is linear in the mass), and its volume's buoyancy gone.
+  drop_weight_released_ = released;
+  const DropWeight& dw = params_.drop_weight;
+  m_fixed_ = params_.m_w;
+  c_w_ = params_.m_w * params_.r_w;
+  J_hw_ = J_ + params_.m_w * point_inertia(params_.r_w);
+  displaced_mass_ = params_.displaced_mass;
+  void_moment_.setZero();
+  if (released) {
+    m_fixed_ -= dw.mass;
+    c_w_ -= dw.mass * dw.position;
+    J_hw_ -= dw.mass * point_inertia(dw.position);
+    const double m_void = dw.volume * params_.nominal_density;
+    displaced_mass_ -= m_void;
+    void_moment_ = m_void * dw.position;
+  }
+}
+
+bool Plant::release_drop_weight() {
+  if (!params_.drop_weight.present() || drop_weight_released_) return false;
+  // The weight simply lets go: the rest of the vehicle keeps its velocity (the weight carries its
+  // own momentum away), so the state is unchanged and only the mass properties move.
+  set_fixed_masses(true);
+  return true;
+}
 
 }  // namespace glider::model

@@ -30,6 +30,9 @@
 // Munk moment is (M_f v_rel) x v_rel. A vehicle in a uniform current therefore flies exactly as in
 // still water, carried along at V_c. The current is taken at the CB depth and its shear dV_c/dz
 // is neglected (no vorticity term): exact only for a depth-uniform current. Eq. 21-22 use v_rel too.
+// A drop weight (VehicleParams::drop_weight) is part of the hull until release_drop_weight():
+// then it enters the point-mass sums as a fixed mass -m_d at r_d, and the buoyancy of its volume
+// leaves with it (a moment about the CB, since it acted at r_d).
 // Attitude is a unit quaternion, renormalised after every step.
 // model/plant.cpp evaluates the point-mass sums above summed over the masses first (first moment
 // c = sum m_i r_i, linear impulse P = (M + m_s I) v + omega x c) and solves the 6x6 system through
@@ -138,8 +141,16 @@ class Plant {
   const VehicleParams& params() const { return params_; }
   const Environment& environment() const { return env_; }
   const IntegratorSettings& settings() const { return settings_; }
-  // Net buoyancy m0 = m_v - m (kg) at the current ballast (> 0 heavy).
+  // Net buoyancy m0 = m_v - m (kg) at the current ballast (> 0 heavy), without a released drop
+  // weight's mass and displaced water.
   double net_buoyancy() const;
+
+  // Releases the drop weight (VehicleParams::drop_weight): its mass, first moment and inertia leave
+  // the vehicle, and the buoyancy of its volume (which acted at its position). The state is
+  // unchanged (the weight carries its own momentum away). Returns false, doing nothing, when the
+  // vehicle has none or it is already gone. Allocation-free; never throws.
+  bool release_drop_weight();
+  bool drop_weight_released() const { return drop_weight_released_; }
 
  private:
   struct ExternalRates {
@@ -162,6 +173,8 @@ class Plant {
   StepStatus check_dt(double dt) const;
   StepStatus integrate(double dt, const ActuatorCommands& cmd, const ExternalRates* ext);
   void clamp_actuators(State& s) const;
+  // The fixed point masses (trim mass, and minus a released drop weight) and the displacement.
+  void set_fixed_masses(bool drop_weight_released);
 
   VehicleParams params_;
   Environment env_;
@@ -171,9 +184,13 @@ class Plant {
   Eigen::Vector3d M_diag_;    // its diagonal
   Eigen::Vector3d Mf_diag_;   // M_f = diag(-X_udot, -Y_vdot, -Z_wdot): the fluid's part
   Eigen::Matrix3d J_;         // J_h + J_f
-  Eigen::Matrix3d J_hw_;      // J plus the trim mass's point inertia -m_w r_w^ r_w^ (fixed)
+  Eigen::Matrix3d J_hw_;      // J plus the fixed point masses' inertia -m_w r_w^ r_w^ (+ m_d r_d^ r_d^ released)
   Eigen::Matrix3d I_b_;       // -r_b^ r_b^: the ballast's point inertia per kg (fixed position)
-  Eigen::Vector3d c_w_;       // m_w r_w: the trim mass's first moment
+  Eigen::Vector3d c_w_;       // m_w r_w (- m_d r_d released): the fixed point masses' first moment
+  double m_fixed_ = 0.0;      // m_w (- m_d released), kg
+  double displaced_mass_ = 0.0;  // displaced_mass (- rho_nominal V_d released), kg
+  Eigen::Vector3d void_moment_ = Eigen::Vector3d::Zero();  // rho_nominal V_d r_d once released, kg m
+  bool drop_weight_released_ = false;
   State state_;
   double t_ = 0.0;
   double h_adaptive_ = 0.0;

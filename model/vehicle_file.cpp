@@ -35,6 +35,7 @@ const Units kS{{"s", 1.0}};
 const Units kKgM2{{"kg m^2", 1.0}};
 const Units kKgM2PerRad{{"kg m^2/rad", 1.0}};
 const Units kDensity{{"kg/m^3", 1.0}};
+const Units kM3{{"m^3", 1.0}, {"L", 1e-3}, {"cc", 1e-6}};
 
 // A YAML mapping whose keys are consumed one by one; leftover keys are "unknown".
 class Section {
@@ -68,6 +69,7 @@ class Section {
   }
 
   Section sub(const std::string& key) { return Section(take(key), key_path(key)); }
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
   std::string text(const std::string& key) {
     const YAML::Node n = take(key);
@@ -337,6 +339,22 @@ VehicleParams parse_vehicle_yaml(const std::string& text) {
     else if (frame == "body") k.rate_damping_frame = RateDampingFrame::kBody;
     else hy.fail("rate_damping_frame", "out of range: must be flow or body, got '" + frame + "'");
     hy.finish();
+
+    if (top.has("drop_weight")) {
+      // Optional: absent = none. Part of the hull while attached (its mass inside hull.mass, its
+      // volume inside displaced_mass), denser than the water so that dropping it lightens.
+      Section dw = top.sub("drop_weight");
+      auto& d = p.drop_weight;
+      d.mass = mass(dw, "mass", true);
+      dw.check(d.mass < p.m_h, "mass", "out of range: must be < hull.mass (the weight is part of the hull)");
+      d.position = dw.vector3("position", kM);
+      dw.check(std::abs(d.position.x()) <= half && std::hypot(d.position.y(), d.position.z()) <= radius, "position",
+               "out of range: outside the hull");
+      d.volume = non_negative(dw, "volume", kM3, kMaxMass);
+      dw.check(d.volume * p.nominal_density < d.mass, "volume",
+               "out of range: the weight must be denser than the water (volume * nominal_density < mass)");
+      dw.finish();
+    }
 
     top.finish();
   } catch (const YAML::Exception& e) {

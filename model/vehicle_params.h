@@ -128,6 +128,18 @@ struct RudderActuator {
   double deadband = 0.0;  // rad
 };
 
+// Drop weight: a dense weight (lead) that is part of the hull while attached (its mass is inside
+// m_h, its volume inside displaced_mass, the hull's CG at the CB with it) and that the power node's
+// burn wire releases in an emergency (vehicle file: drop_weight, optional; mass 0 = none). On
+// release its mass, first moment and inertia leave the vehicle, and so does the buoyancy of its
+// volume (acting at its position): the net buoyancy falls by mass - nominal_density volume.
+struct DropWeight {
+  double mass = 0.0;                                   // kg (0: the vehicle has none)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, body frame from the CB
+  double volume = 0.0;                                 // m^3, the water it displaces
+  bool present() const { return mass > 0.0; }
+};
+
 struct VehicleParams {
   std::string name;
   // Hull (rigid body incl. wings and tail), centre of gravity at the CB (paper: r_h = 0).
@@ -152,6 +164,7 @@ struct VehicleParams {
   AddedMass added_mass;
   HydroCoefficients hydro;
   RudderActuator rudder;
+  DropWeight drop_weight;
 
   double displaced_volume() const { return displaced_mass / nominal_density; }
   // m_v = m_h + m_bar + m_w + m_b.

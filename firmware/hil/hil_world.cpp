@@ -1,5 +1,6 @@
 #include "firmware/hil/hil_world.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "firmware/hil/fault_injector.h"
@@ -116,8 +117,25 @@ void HilWorld::advance_to(std::int64_t t_us) {
   while (t_us_ < t_us) {
     const std::int64_t step_us = std::min<std::int64_t>(t_us - t_us_, std::llround(dt_ * 1e6));
     const drivers::ActuatorTruthState a = nodes_.truth();
-    status_ = plant_.step_with_actuators(static_cast<double>(step_us) * 1e-6, a.r_p1,
-                                         a.V_b * ballast_density_, a.delta_r);
+    // The power node's burn wire has fired: the weight leaves the plant too (once).
+    if (a.drop_weight_released && !plant_.drop_weight_released()) plant_.release_drop_weight();
+    // Faster through the water than the RK4 step was sized for (a light vehicle after the drop
+    // weight rises at up to ~1.4 m/s): the stable step falls as 1/V^2 (model/plant.h), so the
+    // step is split into n parts with the mechanisms' positions interpolated.
+    const model::State& s = plant_.state();
+    const double V = (s.v - s.attitude.toRotationMatrix().transpose() * plant_.environment().current(s.position.z()))
+                         .norm();
+    const double ratio = V / plant_.settings().max_speed;
+    const int n = ratio > 1.0 ? std::min(64, static_cast<int>(std::ceil(1.2 * ratio * ratio))) : 1;
+    const double r0 = s.r_p.x(), mb0 = s.m_b, d0 = s.delta_r, mb1 = a.V_b * ballast_density_;
+    const double dt = static_cast<double>(step_us) * 1e-6 / n;
+    for (int k = 1; k <= n; ++k) {
+      const double f = static_cast<double>(k) / n;
+      status_ = k == n ? plant_.step_with_actuators(dt, a.r_p1, mb1, a.delta_r)
+                       : plant_.step_with_actuators(dt, r0 + f * (a.r_p1 - r0), mb0 + f * (mb1 - mb0),
+                                                    d0 + f * (a.delta_r - d0));
+      if (status_ != model::StepStatus::kOk) break;
+    }
     t_us_ += step_us;
   }
   if (faults_) faults_->update(t_us_);

@@ -31,6 +31,17 @@ trim_mass:
   mass: {value: 0.0, unit: kg}      # PUBLISHED model has no trim mass
   position: {value: [0.0, 0.0, 0.0], unit: m}
 
+drop_weight:
+  # ASSUMED (the published model has none): a 1.5 kg lead weight (132.3 cc at 11340 kg/m^3), part
+  # of hull.mass while attached, released when the pump is dead. It lightens the vehicle by
+  # 1.5 - 0.1323 * 1.000 = 1.368 kg, above the 1 kg the tank can make it heavy (m_b_max = 2 kg
+  # against the neutral 1 kg). It sits only 2 cm below the CB: ROGUE's roll and pitch stiffness is
+  # the moving mass's m_bar r_p3 = 0.08 kg m alone, and a weight lower down would take more of it
+  # with it than the 0.03 kg m it takes here.
+  mass: {value: 1.5, unit: kg}
+  position: {value: [0.0, 0.0, 0.02], unit: m}
+  volume: {value: 132.3, unit: cc}
+
 ballast:
   # PUBLISHED model: ballast at the CB. m_b is the water in the tank: neutral at m_b = 1 kg
   # (m_h + m_bar + m_b = m), and the published |m0| = 0.36 kg glides need m_b = 1.36 / 0.64 kg.

@@ -52,6 +52,17 @@ trim_mass:
   mass: {value: 6.0, unit: kg}
   position: {value: [0.0, 0.0, 0.07], unit: m}
 
+drop_weight:
+  # ASSUMED (the paper has no drop weight): a 1.0 kg lead weight (88.2 cc at 11340 kg/m^3) in the
+  # keel under the CB, released by the power node's burn wire when the pump is dead. Dropping it
+  # lightens the vehicle by 1.0 - 0.0882 * 1.030 = 0.909 kg, well above the 0.5 kg the pump can
+  # make it heavy (m_b_max), so a vehicle whose pump died full heavy still rises (0.41 kg light).
+  # It is part of the hull while attached: inside hull.mass (8.5 kg) and displaced_mass. Its
+  # 7 cm below the CB is roll and pitch stiffness that leaves with it (0.69 of 4.22 N m/rad).
+  mass: {value: 1.0, unit: kg}
+  position: {value: [0.0, 0.0, 0.07], unit: m}
+  volume: {value: 88.2, unit: cc}
+
 ballast:
   # ASSUMED: the tank sits 0.1 m ahead of the CB, so taking in water (m_b > 0) also pitches the
   # nose down, like the moving mass moving forward.

@@ -2,6 +2,7 @@
 // Closed loop on the model, no drivers: model::Plant driven by the Autopilot's setpoints, the
 // NavState and the sensor status taken from the plant's truth. The controller runs every
 // control_dt, the plant (RK4) every plant_dt. Faults are injected by a hook on each tick.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -119,6 +120,8 @@ class ClosedLoop {
       if (input_hook) input_hook(plant_.time(), in);
       const ControllerOutput out = autopilot_.step(in);
       cmd_ = {out.setpoints.r_p1, out.setpoints.m_b, out.setpoints.delta_r};
+      // The power node's burn wire (the runtime sends drop_weight in the emergency broadcast).
+      if (out.setpoints.drop_weight && drop_weight_fires) plant_.release_drop_weight();
       if (command_hook) command_hook(plant_.time(), cmd_);
       Sample smp;
       smp.t = plant_.time();
@@ -133,6 +136,7 @@ class ClosedLoop {
       const Eigen::Vector3d v_rel = s.attitude * (s.v - s.attitude.toRotationMatrix().transpose() *
                                                             plant_.environment().current(s.position.z()));
       smp.xi = std::atan2(-v_rel.z(), std::hypot(v_rel.x(), v_rel.y()));
+      max_speed_seen = std::max(max_speed_seen, v_rel.norm());
       smp.out = out;
       for (int i = 0; i < out.n_events; ++i) events.push_back(out.events[static_cast<std::size_t>(i)]);
       if (record) samples.push_back(smp);
@@ -152,6 +156,8 @@ class ClosedLoop {
 
   InputHook input_hook;
   CommandHook command_hook;
+  bool drop_weight_fires = true;  // false: the burn wire fails (the weight stays on)
+  double max_speed_seen = 0.0;    // m/s through the water, over the run
   bool record = true;
   std::vector<Sample> samples;
   std::vector<SupervisorEvent> events;

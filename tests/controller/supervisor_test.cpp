@@ -50,16 +50,30 @@ struct AbortRun {
   double t_surface = -1.0;  // s: the vehicle (truth) shallower than the surfacing depth after the trip
   SupervisorEvent event;  // the aborting event
   ControllerOutput at_surface;
+  bool drop_weight_released = false;  // the plant's
+  double depth_end = 0.0;  // m, truth at the end of the run
+  double max_speed = 0.0;  // m/s through the water
 };
+
+// With the pump dead the abort drops the weight, and a vehicle that was light already comes up
+// fast (the UPPGlider up to ~1.4 m/s): a finer plant step keeps RK4 stable at that speed.
+sim::ClosedLoopOptions fast_ascent() {
+  sim::ClosedLoopOptions o;
+  o.plant_dt = 0.005;
+  o.max_speed = 1.6;
+  return o;
+}
 
 // Flies the mission with `inject` (returns true while the condition holds; it may edit the input),
 // until the abort and then until the vehicle is at the surface.
 AbortRun run_abort(const std::string& text, const std::function<bool(double, ControllerInput&)>& inject,
-                   sim::ClosedLoop::CommandHook command_hook = nullptr, double t_max = 4000.0) {
+                   sim::ClosedLoop::CommandHook command_hook = nullptr, double t_max = 4000.0,
+                   bool drop_weight_fires = true, const sim::ClosedLoopOptions& options = {}) {
   const Mission m = parse_mission_yaml(text, "abort_test.yaml", upp());
-  sim::ClosedLoop cl(upp(), m);
+  sim::ClosedLoop cl(upp(), m, options);
   AbortRun r;
   cl.record = false;
+  cl.drop_weight_fires = drop_weight_fires;
   cl.input_hook = [&](double t, ControllerInput& in) {
     if (inject(t, in) && r.t_onset < 0.0) r.t_onset = t;
   };
@@ -80,6 +94,9 @@ AbortRun run_abort(const std::string& text, const std::function<bool(double, Con
     }
     return false;
   }));
+  r.drop_weight_released = cl.plant().drop_weight_released();
+  r.max_speed = cl.max_speed_seen;
+  r.depth_end = cl.last.position.z();
   std::printf("onset %.1f s, trip %.1f s (%s), surface %.1f s\n", r.t_onset, r.t_trip, to_string(r.event.condition),
               r.t_surface);
   return r;
@@ -262,11 +279,49 @@ TEST(Supervisor, PumpDeadUsesTheMovingMass) {
         } else {
           cmd.m_b = stuck;
         }
-      });
+      },
+      4000.0, true, fast_ascent());
+  std::printf("max speed %.2f m/s\n", r.max_speed);
   expect_abort(r, AbortCondition::kActuatorFault, 5.0);
   EXPECT_FALSE(r.event.uses_pump);
   EXPECT_TRUE(r.event.uses_moving_mass);
   EXPECT_DOUBLE_EQ(r.at_surface.setpoints.r_p1, upp().moving_mass.r_p1_min);
+}
+
+// The pump dies in a dive with the vehicle heavy: the moving mass alone cannot lift it, so the
+// abort also drops the weight (the power node's burn wire), and the vehicle surfaces. With the
+// weight held on (a failed burn wire) the same run never comes up: the weight is what saves it.
+TEST(Supervisor, PumpDeadWhileHeavyDropsTheWeightAndSurfaces) {
+  auto run = [](bool fires) {
+    double stuck = 0.0;
+    bool dead = false;
+    return run_abort(
+        mission_text(),
+        [&](double t, ControllerInput& in) {
+          if (!dead && t > 300.0 && in.nav.depth_rate > 0.1 && in.nav.position_ned.z() > 20.0) dead = true;  // diving
+          if (dead) in.actuators.ballast_pump.ok = false;
+          return dead;
+        },
+        [&](double, model::ActuatorCommands& cmd) {
+          if (!dead) {
+            stuck = cmd.m_b;
+          } else {
+            cmd.m_b = stuck;
+            EXPECT_GT(stuck, 0.05);  // it really was stuck heavy
+          }
+        },
+        4000.0, fires, fast_ascent());
+  };
+  const AbortRun r = run(true);
+  expect_abort(r, AbortCondition::kActuatorFault, 5.0);
+  EXPECT_FALSE(r.event.uses_pump);
+  EXPECT_TRUE(r.at_surface.setpoints.drop_weight);
+  EXPECT_TRUE(r.drop_weight_released);
+  std::printf("max speed %.2f m/s\n", r.max_speed);
+  const AbortRun held = run(false);
+  EXPECT_LT(held.t_surface, 0.0) << "without the drop weight the heavy vehicle surfaced anyway";
+  EXPECT_GT(held.depth_end, 40.0);
+  std::printf("weight held on: %.1f m deep after 4000 s\n", held.depth_end);
 }
 
 // The moving mass dies in a dive (forward, nose down): the abort uses the pump alone.
