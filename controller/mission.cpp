@@ -202,7 +202,7 @@ Leg parse_leg(Section& s, const Mission& m, const model::VehicleParams& p) {
   leg.dive_depth = s.number_in("dive_depth", 1.0, 11000.0, "m");
   if (leg.dive_depth > rating)
     s.fail("dive_depth", format_number(leg.dive_depth) + " m is deeper than the vehicle's rating " +
-                             format_number(rating) + " m (vehicle '" + p.name + "', ballast.max_depth)");
+                             format_number(rating) + " m (vehicle '" + p.name + "', hull.depth_rating)");
   if (leg.dive_depth >= m.abort.max_depth)
     s.fail("dive_depth", format_number(leg.dive_depth) + " m is not shallower than abort.max_depth " +
                              format_number(m.abort.max_depth) + " m: the abort would trip in normal flight");
@@ -269,7 +269,7 @@ Leg parse_leg(Section& s, const Mission& m, const model::VehicleParams& p) {
 
 }  // namespace
 
-double vehicle_depth_rating(const model::VehicleParams& vehicle) { return vehicle.pump.max_depth; }
+double vehicle_depth_rating(const model::VehicleParams& vehicle) { return vehicle.depth_rating; }
 
 Mission parse_mission_yaml(const std::string& text, const std::string& file, const model::VehicleParams& p) {
   YAML::Node root;
@@ -306,7 +306,7 @@ Mission parse_mission_yaml(const std::string& text, const std::string& file, con
     l.max_depth = a.number_in("max_depth", 1.0, 11000.0, "m");
     if (l.max_depth > rating)
       a.fail("max_depth", format_number(l.max_depth) + " m is deeper than the vehicle's rating " + format_number(rating) +
-                              " m (vehicle '" + p.name + "', ballast.max_depth)");
+                              " m (vehicle '" + p.name + "', hull.depth_rating)");
     l.max_dive_time = a.number_in("max_dive_time", 10.0, 1e7, "s");
     l.max_mission_time = a.number_in("max_mission_time", 10.0, 1e8, "s");
     l.stall_time = a.number_in("stall_time", 10.0, 1e5, "s");

@@ -108,8 +108,8 @@ struct Mission {
   AbortLimits abort;
 };
 
-// The vehicle's depth rating: the vehicle file's ballast.max_depth (the pump's rated depth; the
-// UPPGlider's 100 m operating depth, Table 1).
+// The vehicle's depth rating: the vehicle file's hull.depth_rating (the UPPGlider's 100 m
+// operating depth, Table 1).
 double vehicle_depth_rating(const model::VehicleParams& vehicle);
 
 // Parses and checks a mission; `file` names it in the messages. Throws MissionError.

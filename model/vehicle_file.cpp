@@ -227,6 +227,7 @@ VehicleParams parse_vehicle_yaml(const std::string& text) {
             "out of range: must be positive definite");
     p.hull_length = positive(hull, "length", kM, kMaxLength);
     p.hull_diameter = positive(hull, "diameter", kM, kMaxLength / 2.0);
+    p.depth_rating = positive(hull, "depth_rating", kM, 11000.0);
     hull.finish();
 
     p.displaced_mass = in_range(top, "displaced_mass", kKg, 0.0, 2.0 * kMaxMass, true);

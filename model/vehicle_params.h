@@ -161,6 +161,8 @@ struct VehicleParams {
   // Hull geometry, for the free surface (submerged fraction of a cylinder of this diameter).
   double hull_length = 0.0;                           // m
   double hull_diameter = 0.0;                         // m
+  // The depth the hull is rated for (vehicle file: hull.depth_rating): missions are refused below it.
+  double depth_rating = 0.0;                          // m
   AddedMass added_mass;
   HydroCoefficients hydro;
   RudderActuator rudder;

@@ -11,6 +11,7 @@ hull:
   inertia: {value: [0.05, 0.25, 0.25], unit: kg m^2}
   length: {value: 0.90, unit: m}   # ASSUMED (free surface and range checks only)
   diameter: {value: 0.20, unit: m} # ASSUMED (free surface and range checks only)
+  depth_rating: {value: 10.0, unit: m}  # ASSUMED: a laboratory tank vehicle (its 10 m tank, ballast.max_depth)
 
 displaced_mass: {value: 11.22, unit: kg}      # PUBLISHED: m
 nominal_density: {value: 1000.0, unit: kg/m^3} # ASSUMED: laboratory tank, fresh water

@@ -15,6 +15,8 @@ hull:
   inertia: {value: [0.025198, 0.586349, 0.586349], unit: kg m^2}  # FIT: the cylinder formula at m_h = 8.5 kg
   length: {value: 0.90, unit: m}      # PAPER: Section 2 and Table 1 (90 cm)
   diameter: {value: 0.154, unit: m}   # PAPER: Section 2 and Table 1 (15.4 cm)
+  # PAPER: Table 1, "Operating depth 100m". Missions deeper than this are refused.
+  depth_rating: {value: 100.0, unit: m}
 
 # PAPER (Table 1): 15 kg vehicle, taken as neutrally buoyant at m_b = 0, so m = 15 kg. The paper's
 # "Buoyancy 9 N" is read as the span of the buoyancy engine: 9 N / g = 0.92 kg, consistent with

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -183,16 +184,62 @@ TEST(MissionFile, ValuesOutOfRangeOrOfTheWrongKind) {
 }
 
 TEST(MissionFile, DeeperThanTheVehicleIsRated) {
-  // UPPGlider: rated 100 m (ballast.max_depth, Table 1's operating depth).
+  // UPPGlider: rated 100 m (hull.depth_rating, Table 1's operating depth).
   EXPECT_DOUBLE_EQ(vehicle_depth_rating(upp()), 100.0);
+  EXPECT_DOUBLE_EQ(vehicle_depth_rating(rogue()), 10.0);  // its tank
   std::string t = replace(base(), "max_depth: 50", "max_depth: 100");
   EXPECT_TRUE(error_of(replace(t, "dive_depth: 40", "dive_depth: 95")).empty());
   EXPECT_REFUSED(replace(t, "dive_depth: 40", "dive_depth: 120"), "m.yaml:11: legs[0].dive_depth:",
-                 "deeper than the vehicle's rating 100 m");
+                 "deeper than the vehicle's rating 100 m (vehicle 'uppglider', hull.depth_rating)");
   EXPECT_REFUSED(replace(base(), "max_depth: 50", "max_depth: 150"), "m.yaml:3: abort.max_depth:",
-                 "deeper than the vehicle's rating");
+                 "deeper than the vehicle's rating 100 m (vehicle 'uppglider', hull.depth_rating)");
   EXPECT_REFUSED(replace(base(), "dive_depth: 40", "dive_depth: 50"), "legs[0].dive_depth:",
                  "not shallower than abort.max_depth");
+}
+
+// The rating is the hull's, not the pump's: a hull rated 45 m with a pump rated for 100 m refuses a
+// 48 m dive (abort.max_depth at the rating) that the pump could make.
+TEST(MissionFile, TheRatingIsTheHullsNotThePumps) {
+  model::VehicleParams shallow = upp();
+  shallow.depth_rating = 45.0;
+  ASSERT_DOUBLE_EQ(shallow.pump.max_depth, 100.0);
+  const std::string t = replace(base(), "max_depth: 50", "max_depth: 45");
+  EXPECT_TRUE(error_of(replace(t, "dive_depth: 40", "dive_depth: 44"), shallow).empty());
+  const std::string deep = replace(t, "dive_depth: 40", "dive_depth: 48");
+  EXPECT_NE(error_of(deep, shallow).find("legs[0].dive_depth: 48 m is deeper than the vehicle's rating 45 m "
+                                         "(vehicle 'uppglider', hull.depth_rating)"),
+            std::string::npos)
+      << error_of(deep, shallow);
+  EXPECT_TRUE(error_of(replace(base(), "dive_depth: 40", "dive_depth: 48")).empty())
+      << "the same dive is fine for the 100 m hull";
+}
+
+// The vehicle file must state the rating.
+TEST(MissionFile, VehicleFileRequiresTheHullsDepthRating) {
+  std::ifstream in(std::string(GLIDER_SOURCE_DIR) + "/model/vehicles/uppglider.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string line = "  depth_rating: {value: 100.0, unit: m}\n";
+  const auto at = text.find(line);
+  ASSERT_NE(at, std::string::npos);
+  auto key_of = [](const std::string& t) {
+    try {
+      model::parse_vehicle_yaml(t);
+    } catch (const model::VehicleFileError& e) {
+      return e.key();
+    }
+    return std::string("(accepted)");
+  };
+  std::string missing = text;
+  missing.erase(at, line.size());
+  EXPECT_EQ(key_of(missing), "hull.depth_rating");
+  for (const char* bad : {"  depth_rating: {value: -5, unit: m}\n", "  depth_rating: {value: 100, unit: bar}\n",
+                          "  depth_rating: {value: 20000, unit: m}\n"}) {
+    std::string t = text;
+    t.replace(at, line.size(), bad);
+    EXPECT_EQ(key_of(t), "hull.depth_rating") << bad;
+  }
 }
 
 TEST(MissionFile, GlidesTheVehicleCannotFly) {
