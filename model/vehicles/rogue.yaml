@@ -11,6 +11,7 @@ hull:
   inertia: {value: [0.05, 0.25, 0.25], unit: kg m^2}
   length: {value: 0.90, unit: m}   # ASSUMED (free surface and range checks only)
   diameter: {value: 0.20, unit: m} # ASSUMED (free surface and range checks only)
+  depth_rating: {value: 10.0, unit: m}  # ASSUMED: a laboratory tank vehicle (its 10 m tank, ballast.max_depth)
 
 displaced_mass: {value: 11.22, unit: kg}      # PUBLISHED: m
 nominal_density: {value: 1000.0, unit: kg/m^3} # ASSUMED: laboratory tank, fresh water
@@ -30,6 +31,17 @@ moving_mass:
 trim_mass:
   mass: {value: 0.0, unit: kg}      # PUBLISHED model has no trim mass
   position: {value: [0.0, 0.0, 0.0], unit: m}
+
+drop_weight:
+  # ASSUMED (the published model has none): a 1.5 kg lead weight (132.3 cc at 11340 kg/m^3), part
+  # of hull.mass while attached, released when the pump is dead. It lightens the vehicle by
+  # 1.5 - 0.1323 * 1.000 = 1.368 kg, above the 1 kg the tank can make it heavy (m_b_max = 2 kg
+  # against the neutral 1 kg). It sits only 2 cm below the CB: ROGUE's roll and pitch stiffness is
+  # the moving mass's m_bar r_p3 = 0.08 kg m alone, and a weight lower down would take more of it
+  # with it than the 0.03 kg m it takes here.
+  mass: {value: 1.5, unit: kg}
+  position: {value: [0.0, 0.0, 0.02], unit: m}
+  volume: {value: 132.3, unit: cc}
 
 ballast:
   # PUBLISHED model: ballast at the CB. m_b is the water in the tank: neutral at m_b = 1 kg

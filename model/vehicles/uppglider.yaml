@@ -15,6 +15,8 @@ hull:
   inertia: {value: [0.025198, 0.586349, 0.586349], unit: kg m^2}  # FIT: the cylinder formula at m_h = 8.5 kg
   length: {value: 0.90, unit: m}      # PAPER: Section 2 and Table 1 (90 cm)
   diameter: {value: 0.154, unit: m}   # PAPER: Section 2 and Table 1 (15.4 cm)
+  # PAPER: Table 1, "Operating depth 100m". Missions deeper than this are refused.
+  depth_rating: {value: 100.0, unit: m}
 
 # PAPER (Table 1): 15 kg vehicle, taken as neutrally buoyant at m_b = 0, so m = 15 kg. The paper's
 # "Buoyancy 9 N" is read as the span of the buoyancy engine: 9 N / g = 0.92 kg, consistent with
@@ -51,6 +53,17 @@ trim_mass:
   # (0.5 * 0.02 + 6.0 * 0.07) g = 4.22 N m/rad, the best of the grid for Section 5.
   mass: {value: 6.0, unit: kg}
   position: {value: [0.0, 0.0, 0.07], unit: m}
+
+drop_weight:
+  # ASSUMED (the paper has no drop weight): a 1.0 kg lead weight (88.2 cc at 11340 kg/m^3) in the
+  # keel under the CB, released by the power node's burn wire when the pump is dead. Dropping it
+  # lightens the vehicle by 1.0 - 0.0882 * 1.030 = 0.909 kg, well above the 0.5 kg the pump can
+  # make it heavy (m_b_max), so a vehicle whose pump died full heavy still rises (0.41 kg light).
+  # It is part of the hull while attached: inside hull.mass (8.5 kg) and displaced_mass. Its
+  # 7 cm below the CB is roll and pitch stiffness that leaves with it (0.69 of 4.22 N m/rad).
+  mass: {value: 1.0, unit: kg}
+  position: {value: [0.0, 0.0, 0.07], unit: m}
+  volume: {value: 88.2, unit: cc}
 
 ballast:
   # ASSUMED: the tank sits 0.1 m ahead of the CB, so taking in water (m_b > 0) also pitches the
