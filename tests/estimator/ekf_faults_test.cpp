@@ -167,7 +167,7 @@ TEST(EkfFaults, GpsJumpOf500mIsRejectedAndPositionStaysInBounds) {
         last = k.f.phase();
         if (surfacing < 2) return;
         if (k.ekf.health().fault_bits & bit(EstimatorSensor::kGps)) declared = true;
-        const double err = (k.ekf.estimate().position_ned.head<2>() - k.f.plant().state().position.head<2>()).norm();
+        const double err = (k.ekf.estimate().position_ned.head<2>() - k.f.position().head<2>()).norm();
         const auto& d = k.ekf.estimate().covariance_diagonal;
         max_err = std::max(max_err, err);
         max_ratio = std::max(max_ratio, err / (3.0 * std::sqrt(d[kIdxP] + d[kIdxP + 1])));

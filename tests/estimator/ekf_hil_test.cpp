@@ -6,6 +6,8 @@
 
 #include <cstdlib>
 
+#include <yaml-cpp/yaml.h>
+
 #include "model/vehicle_params.h"
 #include "tests/estimator/emulated_sensors.h"
 #include "tests/estimator/sim_runner.h"
@@ -15,11 +17,20 @@ namespace {
 
 bool long_run() { return std::getenv("GLIDER_LONG") != nullptr && std::string(std::getenv("GLIDER_LONG")) == "1"; }
 // GLIDER_LONG_SEEDS overrides the 50 seeds of the long run.
+// GLIDER_SEEDS: seeds of the short run (1 in CI).
+int short_seeds() { return std::getenv("GLIDER_SEEDS") ? std::atoi(std::getenv("GLIDER_SEEDS")) : 1; }
+// GLIDER_EKF_CONFIG names an estimator YAML (parse_estimator_config) to fly instead of the defaults.
+EstimatorConfig filter_config() {
+  const char* f = std::getenv("GLIDER_EKF_CONFIG");
+  if (f == nullptr || *f == 0) return EstimatorConfig{};
+  return parse_estimator_config(YAML::LoadFile(f), f);
+}
 int long_seeds() { return std::getenv("GLIDER_LONG_SEEDS") ? std::atoi(std::getenv("GLIDER_LONG_SEEDS")) : 50; }
 
 struct Summary {
   double att_max = 0, dep_max = 0, cur_max = 0, worst_pct = 0, dr_ratio_min = 1e9, nees_sum = 0;
   int nees_n = 0, runs = 0;
+  Eigen::Matrix<double, kN, 1> nees_state = Eigen::Matrix<double, kN, 1>::Zero();
 };
 
 void accumulate(Summary& s, const RunMetrics& m) {
@@ -33,16 +44,24 @@ void accumulate(Summary& s, const RunMetrics& m) {
   }
   s.nees_sum += m.nees_sum;
   s.nees_n += m.nees_samples;
+  s.nees_state += m.nees_state;
   ++s.runs;
 }
 
-void run_vehicle(const std::string& vehicle, const FlightConfig& fc, int seeds, bool print_each, bool expect_no_faults) {
+// GLIDER_CARRY_CURRENT=1: the plant in still water, the water carried by the harness
+// (FlightConfig::carry_current; docs/estimator.md "Known limits").
+bool carry_current() { return std::getenv("GLIDER_CARRY_CURRENT") != nullptr && std::string(std::getenv("GLIDER_CARRY_CURRENT")) == "1"; }
+
+void run_vehicle(const std::string& vehicle, FlightConfig fc, int seeds, bool print_each, bool expect_no_faults) {
+  fc.carry_current = carry_current();
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path(vehicle));
   Summary s;
-  for (int seed = 1; seed <= seeds; ++seed) {
+  // GLIDER_FIRST_SEED: the first seed flown (1).
+  const int first = std::getenv("GLIDER_FIRST_SEED") ? std::atoi(std::getenv("GLIDER_FIRST_SEED")) : 1;
+  for (int seed = first; seed < first + seeds; ++seed) {
     SawtoothFlight f(p, fc);
     EmulatedSensors sensors(static_cast<std::uint64_t>(seed));
-    Ekf ekf(p, EstimatorConfig{});
+    Ekf ekf(p, filter_config());
     const RunMetrics m = run_sawtooth(ekf, f, sensors);
     if (print_each) print_metrics((vehicle + " seed " + std::to_string(seed)).c_str(), m);
     accumulate(s, m);
@@ -53,23 +72,39 @@ void run_vehicle(const std::string& vehicle, const FlightConfig& fc, int seeds, 
       EXPECT_EQ(m.fault_bits_seen, 0u) << "a healthy sensor was declared faulty (seed " << seed << ")";
     }
   }
-  // NEES: the sum over all samples is chi-square with 18 n dof; its two-sided 99 % interval is
-  // within 18 n +- 2.58 sqrt(36 n).
-  const double dof = 18.0 * s.nees_n;
-  const double lo = dof - 2.58 * std::sqrt(2.0 * dof), hi = dof + 2.58 * std::sqrt(2.0 * dof);
+  // NEES (Bar-Shalom, Li, Kirubarajan 2001, sec. 5.4): at one time, the mean over N independent
+  // runs of a consistent filter's NEES is chi-square(18 N) / N. The test value is that mean also
+  // averaged over the run's samples (one per 10 s): same expectation, and a variance no larger
+  // than one time's (the samples of a run are correlated, so pooling them as independent, 18 N n
+  // dof, would give an interval far too narrow). Two-sided 99 %, Wilson-Hilferty quantiles.
+  const double k = 18.0 * s.runs;
+  auto chi2_quantile = [k](double z) {
+    const double a = 2.0 / (9.0 * k);
+    return k * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
+  };
+  const double lo = chi2_quantile(-2.5758) / s.runs, hi = chi2_quantile(2.5758) / s.runs;
+  const double nees_mean = s.nees_sum / s.nees_n;
   std::printf("%s, %d seeds, %d yos to %.0f m: worst attitude RMS %.3f deg, depth RMS %.4f m, current error after "
               "two surfacings %.4f m/s, worst surfacing error (after the first) %.2f %% of the distance run, "
-              "DR/EKF at least %.1f, NEES mean %.2f (18 dof; 99 %% interval of the mean %.2f..%.2f, %d samples)\n",
+              "DR/EKF at least %.1f, NEES mean %.2f (18 dof; 99 %% interval for %d runs %.2f..%.2f; %d samples)\n",
               vehicle.c_str(), s.runs, fc.yos, fc.bottom, s.att_max / kDeg, s.dep_max, s.cur_max, s.worst_pct,
-              s.dr_ratio_min, s.nees_sum / s.nees_n, lo / s.nees_n, hi / s.nees_n, s.nees_n);
+              s.dr_ratio_min, nees_mean, s.runs, lo, hi, s.nees_n);
+  std::printf("  per-state e^2/P (mean 1 when consistent): p %.2f %.2f %.2f | th %.2f %.2f %.2f | v %.2f %.2f %.2f | "
+              "bg %.2f %.2f %.2f | ba %.2f %.2f %.2f | c %.2f %.2f | mb %.2f\n",
+              s.nees_state(0) / s.nees_n, s.nees_state(1) / s.nees_n, s.nees_state(2) / s.nees_n,
+              s.nees_state(3) / s.nees_n, s.nees_state(4) / s.nees_n, s.nees_state(5) / s.nees_n,
+              s.nees_state(6) / s.nees_n, s.nees_state(7) / s.nees_n, s.nees_state(8) / s.nees_n,
+              s.nees_state(9) / s.nees_n, s.nees_state(10) / s.nees_n, s.nees_state(11) / s.nees_n,
+              s.nees_state(12) / s.nees_n, s.nees_state(13) / s.nees_n, s.nees_state(14) / s.nees_n,
+              s.nees_state(15) / s.nees_n, s.nees_state(16) / s.nees_n, s.nees_state(17) / s.nees_n);
   EXPECT_LT(s.att_max, 0.5 * kDeg);
   EXPECT_LT(s.dep_max, 0.02);
   EXPECT_LT(s.cur_max, 0.02);
   EXPECT_LT(s.worst_pct, 3.0);
   EXPECT_GT(s.dr_ratio_min, 2.0);
   if (long_run()) {
-    EXPECT_GT(s.nees_sum, lo);
-    EXPECT_LT(s.nees_sum, hi);
+    EXPECT_GT(nees_mean, lo) << "pessimistic";
+    EXPECT_LT(nees_mean, hi) << "optimistic";
   }
 }
 
@@ -79,7 +114,7 @@ TEST(EkfHil, UppgliderThroughTheSensorEmulators) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("uppglider", fc, long_run() ? long_seeds() : 1, !long_run(), true);
+  run_vehicle("uppglider", fc, long_run() ? long_seeds() : short_seeds(), !long_run(), true);
 }
 
 TEST(EkfHil, RogueThroughTheSameConfigPath) {
@@ -89,7 +124,7 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("rogue", fc, long_run() ? long_seeds() : 1, !long_run(), false);
+  run_vehicle("rogue", fc, long_run() ? long_seeds() : short_seeds(), !long_run(), false);
 }
 
 }  // namespace

@@ -43,9 +43,14 @@ class EmulatedSensors {
     in = EstimatorInput{};
     for (int k = 0; k < 2; ++k) {
       if (!f.step()) return false;
+      const double sq = std::sqrt(f.config().plant_dt);
+      for (int i = 0; i < 3; ++i) {
+        gyro_drift_(i) += n_.gyro_bias_walk * sq * gauss();
+        accel_drift_(i) += n_.accel_bias_walk * sq * gauss();
+      }
       NavState x = f.truth_nav();
-      x.bg = gyro_bias_;
-      x.ba = accel_bias_;
+      x.bg = gyro_bias_ + gyro_drift_;
+      x.ba = accel_bias_ + accel_drift_;
       truth_.record(ScriptedSensors::to_us(f.time()) + t0_, x);
       feed_truth(f);
       run_drivers(ScriptedSensors::to_us(f.time()) + t0_);
@@ -73,8 +78,8 @@ class EmulatedSensors {
     if (f.antenna_out() && tick_ % 50 == 0) {
       GpsMeasurement g;
       g.utime = in.utime;
-      g.north_east = st.position.head<2>() + n_.gps_sigma * Eigen::Vector2d(gauss(), gauss());
-      g.velocity_ne = (st.attitude * st.v).head<2>() + n_.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
+      g.north_east = f.position().head<2>() + n_.gps_sigma * Eigen::Vector2d(gauss(), gauss());
+      g.velocity_ne = f.ground_velocity_ne() + n_.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
       g.velocity_valid = true;
       g.horizontal_accuracy = n_.gps_sigma;
       gps_pending_.push_back(g);
@@ -128,9 +133,10 @@ class EmulatedSensors {
   }
   void feed_truth(const SawtoothFlight& f) {
     const model::SensorTruth t = f.plant().truth();
+    const Eigen::Vector3d w = t.angular_rate + gyro_drift_, sf = t.specific_force + accel_drift_;
     drivers::ImuTruth it;
-    it.angular_rate_rad_s = mounting_.to_chip({t.angular_rate.x(), t.angular_rate.y(), t.angular_rate.z()});
-    it.specific_force_m_s2 = mounting_.to_chip({t.specific_force.x(), t.specific_force.y(), t.specific_force.z()});
+    it.angular_rate_rad_s = mounting_.to_chip({w.x(), w.y(), w.z()});
+    it.specific_force_m_s2 = mounting_.to_chip({sf.x(), sf.y(), sf.z()});
     it.magnetic_field_t = mounting_.to_chip({t.magnetic_field.x(), t.magnetic_field.y(), t.magnetic_field.z()});
     it.temperature_degc = t.temperature;
     icm_chip_.set_truth(it);
@@ -166,6 +172,7 @@ class EmulatedSensors {
   drivers::Icm20948 imu_;
   drivers::Ms5837 baro_;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_drift_ = Eigen::Vector3d::Zero(), accel_drift_ = Eigen::Vector3d::Zero();  // body, walks
   std::int64_t t0_ = 1000000;
   std::int64_t next_imu_us_ = 0;
   std::int64_t last_imu_ = -1, last_p_ = -1;

@@ -38,6 +38,9 @@ struct FlightConfig {
   double gravity = 9.80665;
   double density = 1025.0;           // kg/m^3 (the filter's default water_density)
   double plant_dt = 0.01;            // s
+  // true: the plant flies in still water and the harness carries the water (exact for a uniform,
+  // steady current); false: model::Plant's own current (see env()).
+  bool carry_current = false;
 };
 
 enum class Phase { kSurface, kDive, kClimb, kDone };
@@ -54,15 +57,20 @@ class SawtoothFlight {
     model::State s = plant_.state();
     s.position = Eigen::Vector3d(0.0, 0.0, 0.05);
     s.attitude = model::quaternion_from_euler(0.0, 0.0, c.psi0);
-    s.v = plant_.state().attitude.toRotationMatrix().transpose() * c.current;
     s.r_p.x() = climb_.r_p1;
     s.m_b = climb_.m_b;
-    s.v = s.attitude.toRotationMatrix().transpose() * c.current;  // drifting with the water
+    // At rest in the water (drifting with it).
+    s.v = c.carry_current ? Eigen::Vector3d::Zero() : Eigen::Vector3d(s.attitude.toRotationMatrix().transpose() * c.current);
     plant_.set_state(s);
   }
+  // carry_current: the plant flies in still water and the harness carries the water; for a
+  // uniform, steady current the water frame is inertial, so this is exact. model::Plant's own
+  // current enters its hydrodynamics through the relative velocity but its added-mass terms through
+  // the velocity over ground: with 0.1 m/s of current a hull floating at rest yaws +-8 deg and
+  // surges at up to 0.035 m/s through the water, a motion no still-water model follows.
   static model::Environment env(const FlightConfig& c) {
     model::Environment e;
-    e.set_current(c.current);
+    if (!c.carry_current) e.set_current(c.current);
     e.set_gravity(c.gravity);
     e.set_density(c.density);
     return e;
@@ -107,6 +115,16 @@ class SawtoothFlight {
     plant_.step(cfg_.plant_dt, commands());
     return true;
   }
+  // Truth over ground: the plant's still-water position carried by the current.
+  Eigen::Vector3d position() const {
+    return cfg_.carry_current ? Eigen::Vector3d(plant_.state().position + cfg_.current * plant_.time())
+                              : plant_.state().position;
+  }
+  Eigen::Vector2d ground_velocity_ne() const {
+    const model::State& s = plant_.state();
+    return (s.attitude * s.v).head<2>() + (cfg_.carry_current ? Eigen::Vector2d(cfg_.current.head<2>()) : Eigen::Vector2d::Zero());
+  }
+  Eigen::Vector2d current_ne() const { return cfg_.current.head<2>(); }
   // The GPS antenna is out of the water.
   bool antenna_out() const { return plant_.state().position.z() < 0.25; }
   Phase phase() const { return phase_; }
@@ -121,10 +139,10 @@ class SawtoothFlight {
   NavState truth_nav() const {
     const model::State& s = plant_.state();
     NavState x;
-    x.p = s.position;
+    x.p = position();
     x.q = s.attitude;
-    x.v = s.v - s.attitude.toRotationMatrix().transpose() * plant_.environment().current(s.position.z());
-    x.c = plant_.environment().current(s.position.z()).head<2>();
+    x.v = cfg_.carry_current ? s.v : Eigen::Vector3d(s.v - s.attitude.toRotationMatrix().transpose() * cfg_.current);
+    x.c = current_ne();
     return x;
   }
 
@@ -176,6 +194,11 @@ struct SensorNoise {
   double pressure_sigma = 20.0;                           // Pa (MS5837-30BA 0.2 mbar at OSR 8192)
   double gyro_bias_sigma = 0.3 * kDeg;                    // rad/s, per seed (after start-up calibration)
   double accel_bias_sigma = 0.02;                         // m/s^2, per seed (after calibration, ~2 mg)
+  // In-run bias drift as a random walk (per sqrt(s)): the chip's biases move with temperature and
+  // time (DS-000189: ZRO +-0.05 dps/degC, accel offset +-0.8 mg/degC over a dive through the
+  // thermocline). The emulators hold their biases constant; the emulated-sensor source adds this.
+  double gyro_bias_walk = 2.0e-5;                         // rad/s/sqrt(s)
+  double accel_bias_walk = 1.0e-4;                        // m/s^2/sqrt(s)
   double gps_sigma = 3.0;                                 // m
   double gps_velocity_sigma = 0.05;                       // m/s
   std::int64_t gps_latency_us = 100000;
@@ -220,8 +243,8 @@ class ScriptedSensors {
     if (f.antenna_out() && tick_ % 50 == 0) {
       GpsMeasurement g;
       g.utime = t_sample;
-      g.north_east = s.position.head<2>() + n_.gps_sigma * Eigen::Vector2d(gauss(), gauss());
-      g.velocity_ne = (s.attitude * s.v).head<2>() + n_.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
+      g.north_east = f.position().head<2>() + n_.gps_sigma * Eigen::Vector2d(gauss(), gauss());
+      g.velocity_ne = f.ground_velocity_ne() + n_.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
       g.velocity_valid = true;
       g.horizontal_accuracy = n_.gps_sigma;
       gps_pending_.push_back(g);

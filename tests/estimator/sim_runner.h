@@ -5,6 +5,7 @@
 // (what a Slocum does on board), the current error, and NEES against the truth.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <utility>
 #include <vector>
@@ -32,6 +33,8 @@ struct RunMetrics {
   double nees_sum = 0.0;       // sum over samples of e' P^-1 e (18 dof)
   int nees_samples = 0;
   std::vector<double> nees;    // per sample (one per 10 s)
+  // Per state: sum over the NEES samples of e_i^2 / P_ii (1 dof each; mean 1 when consistent).
+  Eigen::Matrix<double, kN, 1> nees_state = Eigen::Matrix<double, kN, 1>::Zero();
   bool always_healthy_after_init = true;
   std::uint32_t fault_bits_seen = 0;
   std::uint32_t late = 0;
@@ -46,16 +49,18 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
   double att2 = 0.0, dep2 = 0.0;
   long n = 0;
   Phase last_phase = f.phase();
-  Eigen::Vector2d dr = Eigen::Vector2d::Zero(), last_true = f.plant().state().position.head<2>();
+  Eigen::Vector2d dr = Eigen::Vector2d::Zero(), last_true = f.position().head<2>();
   double dist = 0.0;
   double next_nees = warmup;
   double surface_since = -1.0;
+  const double trace = std::getenv("GLIDER_TRACE") ? std::atof(std::getenv("GLIDER_TRACE")) : 0.0;  // s
+  double next_trace = 0.0;
   while (sensors.tick(f, in)) {
     ekf.step(in);
     const Estimate& e = ekf.estimate();
     const double t = f.time();
     const model::State& s = f.plant().state();
-    const Eigen::Vector2d p_true = s.position.head<2>();
+    const Eigen::Vector2d p_true = f.position().head<2>();
     if (f.phase() == Phase::kDive || f.phase() == Phase::kClimb) dist += (p_true - last_true).norm();
     last_true = p_true;
 
@@ -95,9 +100,22 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
       surface_since = t;
     }
     if (m.surfacings.size() == 2 && surface_since > 0.0 && t > surface_since + 45.0 && m.current_error_after_two < 0) {
-      m.current_error_after_two = (e.current_ne - f.plant().environment().current(0.0).head<2>()).norm();
+      m.current_error_after_two = (e.current_ne - f.current_ne()).norm();
     }
     last_phase = f.phase();
+    if (trace && e.initialised && t >= next_trace) {
+      next_trace += trace;
+      const NavState tr = f.truth_nav();
+      const Covariance& P = ekf.covariance();
+      const Eigen::Vector3d eth = quat_log(e.attitude.conjugate() * s.attitude);
+      std::printf("T %.0f ph %d z %.2f c %.4f %.4f (sd %.4f %.4f) true %.4f %.4f v %.3f %.3f %.3f true %.3f %.3f %.3f "
+                  "pe %.2f %.2f mb %.3f sd %.3f th %.3f %.3f %.3f deg sd %.3f %.3f %.3f faults 0x%x\n",
+                  t, static_cast<int>(f.phase()), s.position.z(), e.current_ne.x(), e.current_ne.y(), std::sqrt(P(15, 15)),
+                  std::sqrt(P(16, 16)), tr.c.x(), tr.c.y(), e.velocity_body.x(), e.velocity_body.y(), e.velocity_body.z(),
+                  tr.v.x(), tr.v.y(), tr.v.z(), e.position_ned.x() - tr.p.x(), e.position_ned.y() - tr.p.y(),
+                  e.buoyancy_offset, std::sqrt(P(17, 17)), eth.x() / kDeg, eth.y() / kDeg, eth.z() / kDeg,
+                  std::sqrt(P(3, 3)) / kDeg, std::sqrt(P(4, 4)) / kDeg, std::sqrt(P(5, 5)) / kDeg, ekf.health().fault_bits);
+    }
     // NEES every 10 s at the filter's own time.
     if (e.initialised && t > next_nees) {
       next_nees += 10.0;
@@ -106,6 +124,7 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
         const ErrorVector err = difference(x, ekf.state());
         const double q = err.dot(ekf.covariance().ldlt().solve(err));
         m.nees.push_back(q);
+        for (int i = 0; i < kN; ++i) m.nees_state(i) += err(i) * err(i) / ekf.covariance()(i, i);
         m.nees_sum += q;
         ++m.nees_samples;
       }
@@ -113,7 +132,7 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
   }
   m.attitude_rms = n > 0 ? std::sqrt(att2 / static_cast<double>(n)) : 0.0;
   m.depth_rms = n > 0 ? std::sqrt(dep2 / static_cast<double>(n)) : 0.0;
-  m.current_error = (ekf.estimate().current_ne - f.plant().environment().current(0.0).head<2>()).norm();
+  m.current_error = (ekf.estimate().current_ne - f.current_ne()).norm();
   m.late = ekf.health().late_samples;
   m.sim_time = f.time();
   return m;
