@@ -50,6 +50,7 @@ void Ekf::reset() {
   monitors_ = {};
   act_ = {};
   act_held_ = {};
+  last_motion_utime_ = 0;
   act_utime_ = 0;
   have_act_ = false;
   have_imu_ = have_mag_ = have_pressure_ = have_gps_ = false;
@@ -66,6 +67,7 @@ ProcessInput Ekf::input(const ActuatorSnapshot& a) const {
   u.r_p1_dot = a.r_p1_dot;
   u.m_b = a.m_b;
   u.delta_r = a.delta_r;
+  u.maneuvering = t_ - last_motion_utime_ < to_us(cfg_.maneuver_hold);
   return u;
 }
 
@@ -89,7 +91,13 @@ void Ekf::ingest(const EstimatorInput& in) {
     a.r_p1 = am.r_p1;
     a.m_b = am.m_b;
     a.delta_r = am.delta_r;
-    if (have_act_ && am.utime > act_utime_) a.r_p1_dot = (am.r_p1 - act_.r_p1) / ((am.utime - act_utime_) * 1e-6);
+    a.moving = true;
+    if (have_act_ && am.utime > act_utime_) {
+      const double dt = (am.utime - act_utime_) * 1e-6;
+      a.r_p1_dot = (am.r_p1 - act_.r_p1) / dt;
+      // Still: below 0.1 mm/s of moving mass and 0.1 g/s of ballast (a noisy reading stays "moving").
+      a.moving = std::abs(a.r_p1_dot) > 1e-4 || std::abs(am.m_b - act_.m_b) / dt > 1e-4;
+    }
     act_ = a;
     act_utime_ = am.utime;
     have_act_ = true;
@@ -184,6 +192,7 @@ void Ekf::try_initialise() {
   t_ = first_imu_.utime;
   gyro_held_ = first_imu_.angular_rate;
   act_held_ = act_;
+  last_motion_utime_ = t_;
   J_valid_ = false;
   imu_.clear();
   pressure_.clear();
@@ -303,6 +312,7 @@ bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Ei
 void Ekf::fuse_imu(const ImuEntry& e) {
   propagate_to(e.m.utime);
   act_held_ = e.a;
+  if (e.a.moving) last_motion_utime_ = e.m.utime;
   const bool gyro_ok = !mon(EstimatorSensor::kGyro).faulty();
   if (gyro_ok) gyro_held_ = e.m.angular_rate;
   const ProcessInput u = input(e.a);

@@ -40,6 +40,7 @@ class Ekf {
  private:
   struct ActuatorSnapshot {
     double r_p1 = 0.0, r_p1_dot = 0.0, m_b = 0.0, delta_r = 0.0;
+    bool moving = false;  // r_p1 or m_b changed since the previous status
   };
   template <typename T, int Cap>
   struct Ring {
@@ -126,6 +127,7 @@ class Ekf {
 
   ActuatorSnapshot act_;       // newest measured
   ActuatorSnapshot act_held_;  // as of the filter's time
+  std::int64_t last_motion_utime_ = 0;  // filter time the actuators last moved
   std::int64_t act_utime_ = 0;
   bool have_act_ = false;
   // For the initialisation: newest samples seen.

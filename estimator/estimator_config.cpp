@@ -29,6 +29,8 @@ void EstimatorConfig::validate() const {
   non_negative(gyro_bias_random_walk, "gyro_bias_random_walk");
   non_negative(accel_bias_random_walk, "accel_bias_random_walk");
   positive(velocity_process_noise, "velocity_process_noise");
+  positive(steady_velocity_process_noise, "steady_velocity_process_noise");
+  non_negative(maneuver_hold, "maneuver_hold");
   positive(surface_velocity_process_noise, "surface_velocity_process_noise");
   positive(stall_velocity_process_noise, "stall_velocity_process_noise");
   require(std::isfinite(stall_alpha) && stall_alpha > 0.0 && stall_alpha < M_PI / 2, "stall_alpha", "must be in (0, pi/2) rad");
@@ -187,6 +189,8 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"gyro_bias_random_walk", {&c.gyro_bias_random_walk, 0.0, 1.0}},
       {"accel_bias_random_walk", {&c.accel_bias_random_walk, 0.0, 1.0}},
       {"velocity_process_noise", {&c.velocity_process_noise, 1e-7, 10.0}},
+      {"steady_velocity_process_noise", {&c.steady_velocity_process_noise, 1e-7, 10.0}},
+      {"maneuver_hold", {&c.maneuver_hold, 0.0, 3600.0}},
       {"surface_velocity_process_noise", {&c.surface_velocity_process_noise, 1e-7, 10.0}},
       {"surface_depth", {&c.surface_depth, 0.0, 9.99}},
       {"stall_velocity_process_noise", {&c.stall_velocity_process_noise, 1e-7, 10.0}},

@@ -137,7 +137,7 @@ void GliderProcess::add_process_noise(Covariance& P, const NavState& x, const Pr
   };
   add(kIdxP, 3, c.position_process_noise);
   for (int k = 0; k < 3; ++k) P(kIdxTh + k, kIdxTh + k) += g2 * dt;
-  double v_noise = c.velocity_process_noise;
+  double v_noise = u.maneuvering ? c.velocity_process_noise : c.steady_velocity_process_noise;
   if (x.p.z() < c.surface_depth) v_noise = c.surface_velocity_process_noise;
   else if (std::abs(std::atan2(x.v.z(), x.v.x())) > c.stall_alpha) v_noise = c.stall_velocity_process_noise;
   add(kIdxV, 3, v_noise);

@@ -21,6 +21,7 @@ struct ProcessInput {
   double r_p1_dot = 0.0; // m/s
   double m_b = 0.0;      // kg, measured ballast (the state's offset is added)
   double delta_r = 0.0;  // rad
+  bool maneuvering = true;  // the actuators moved within maneuver_hold (velocity noise: docs/estimator.md)
 };
 
 // Partial derivatives of the model's v_dot (body, m/s^2) at a state: columns are the body-frame
