@@ -114,7 +114,7 @@ TEST(EkfHil, UppgliderThroughTheSensorEmulators) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("uppglider", fc, long_run() ? long_seeds() : short_seeds(), !long_run(), true);
+  run_vehicle("uppglider", fc, long_run() ? long_seeds() : short_seeds(), true, true);
 }
 
 TEST(EkfHil, RogueThroughTheSameConfigPath) {
@@ -124,7 +124,7 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("rogue", fc, long_run() ? long_seeds() : short_seeds(), !long_run(), false);
+  run_vehicle("rogue", fc, long_run() ? long_seeds() : short_seeds(), true, false);
 }
 
 }  // namespace

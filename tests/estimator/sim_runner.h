@@ -106,15 +106,19 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
     if (trace && e.initialised && t >= next_trace) {
       next_trace += trace;
       const NavState tr = f.truth_nav();
+      NavState xt = tr;
+      sensors.truth().at(ekf.filter_utime(), xt);  // biases as of the filter's time
       const Covariance& P = ekf.covariance();
       const Eigen::Vector3d eth = quat_log(e.attitude.conjugate() * s.attitude);
       std::printf("T %.0f ph %d z %.2f c %.4f %.4f (sd %.4f %.4f) true %.4f %.4f v %.3f %.3f %.3f true %.3f %.3f %.3f "
-                  "pe %.2f %.2f mb %.3f sd %.3f th %.3f %.3f %.3f deg sd %.3f %.3f %.3f faults 0x%x\n",
+                  "pe %.2f %.2f mb %.3f sd %.3f th %.3f %.3f %.3f deg sd %.3f %.3f %.3f faults 0x%x dbg %.5f %.5f %.5f dba %.4f %.4f %.4f\n",
                   t, static_cast<int>(f.phase()), s.position.z(), e.current_ne.x(), e.current_ne.y(), std::sqrt(P(15, 15)),
                   std::sqrt(P(16, 16)), tr.c.x(), tr.c.y(), e.velocity_body.x(), e.velocity_body.y(), e.velocity_body.z(),
                   tr.v.x(), tr.v.y(), tr.v.z(), e.position_ned.x() - tr.p.x(), e.position_ned.y() - tr.p.y(),
                   e.buoyancy_offset, std::sqrt(P(17, 17)), eth.x() / kDeg, eth.y() / kDeg, eth.z() / kDeg,
-                  std::sqrt(P(3, 3)) / kDeg, std::sqrt(P(4, 4)) / kDeg, std::sqrt(P(5, 5)) / kDeg, ekf.health().fault_bits);
+                  std::sqrt(P(3, 3)) / kDeg, std::sqrt(P(4, 4)) / kDeg, std::sqrt(P(5, 5)) / kDeg, ekf.health().fault_bits,
+                  ekf.state().bg.x() - xt.bg.x(), ekf.state().bg.y() - xt.bg.y(), ekf.state().bg.z() - xt.bg.z(),
+                  ekf.state().ba.x() - xt.ba.x(), ekf.state().ba.y() - xt.ba.y(), ekf.state().ba.z() - xt.ba.z());
     }
     // NEES every 10 s at the filter's own time.
     if (e.initialised && t > next_nees) {
