@@ -25,13 +25,13 @@ struct EstimatorConfig {
   static constexpr int kMaxDensityPoints = 16;
 
   // --- Process noise ---
-  double gyro_noise_density = 2.6e-4;       // rad/s/sqrt(Hz): ARW (DS-000189 0.015 dps/rtHz)
+  double gyro_noise_density = 5.0e-4;       // rad/s/sqrt(Hz): ARW (DS-000189 0.015 dps/rtHz, x2)
   double gyro_bias_random_walk = 2.0e-5;    // rad/s^2/sqrt(Hz)
   double accel_bias_random_walk = 1.0e-4;   // m/s^3/sqrt(Hz)
   double velocity_process_noise = 2.0e-3;   // m/s^2/sqrt(Hz): what the glider model leaves out
   // While the actuators hold still (and for maneuver_hold after they last moved) the model misses
   // less: no moving-mass acceleration (the filter takes it as zero), no pump transient.
-  double steady_velocity_process_noise = 5.0e-4;  // m/s^2/sqrt(Hz)
+  double steady_velocity_process_noise = 2.0e-3;  // m/s^2/sqrt(Hz)
   double maneuver_hold = 30.0;                     // s
   // At the surface (estimated depth < surface_depth) the model's forces hang on the submerged
   // fraction of the hull, which a few mm of depth error change by newtons, and the model there is
