@@ -39,6 +39,7 @@ TEST(LoopWatchdog, QuietWhileKickedTripsAndSurfacesWhenTheLoopStalls) {
   EXPECT_NE(nodes.moving_mass().state(), NodeState::kEmergency);
 
   const std::int64_t stalled_at = monotonic_us();
+  wd.kick(stalled_at);  // the loop's last tick
   std::int64_t tripped_at = -1;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   while (std::chrono::steady_clock::now() < end && tripped_at < 0) {
