@@ -306,6 +306,9 @@ int Runtime::run() {
   std::signal(SIGINT, [](int) { request_stop(); });
   std::signal(SIGTERM, [](int) { request_stop(); });
   std::signal(SIGPIPE, SIG_IGN);
+  // A file-size limit (ulimit -f) would kill the process on the log's next write; ignored, the
+  // write fails with EFBIG like a full disk, and the flight log counts what it drops.
+  std::signal(SIGXFSZ, SIG_IGN);
   begin();
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   if (options_.lockstep) {
@@ -367,6 +370,11 @@ int Runtime::run() {
     std::printf("  flight log          %s (%lld files, %.1f MB, %lld records dropped)\n",
                 config_.log.folder.c_str(), static_cast<long long>(ls.files), static_cast<double>(ls.bytes) / 1e6,
                 static_cast<long long>(ls.dropped));
+  const TelemetryStats ts = telemetry_->stats();
+  if (!options_.quiet && ts.commands_accepted + ts.commands_rejected > 0)
+    std::printf("  commands            %lld accepted, %lld refused (%lld of them neither logged nor answered: a flood)\n",
+                static_cast<long long>(ts.commands_accepted), static_cast<long long>(ts.commands_rejected),
+                static_cast<long long>(ts.commands_unlogged));
   return 0;
 }
 

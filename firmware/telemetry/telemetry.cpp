@@ -173,6 +173,7 @@ void Telemetry::thread_main() {
     if (lcm_.handleTimeout(any ? 0 : 2) > 0)
       for (int k = 0; k < 1024 && lcm_.handleTimeout(0) > 0; ++k) {
       }
+    if (unlogged_in_window_ > 0) roll_refusal_window(mono_us());  // the last second of a flood
     if (log_) {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       log_stats_ = log_->stats();
@@ -372,9 +373,22 @@ void Telemetry::handle_record(const TickRecord& r) {
   }
 }
 
+void Telemetry::roll_refusal_window(std::int64_t now) {
+  if (now - refused_window_us_ < 1000000) return;
+  if (unlogged_in_window_ > 0) {
+    glider_msgs::command_ack_t flood{};
+    flood.utime = latest_tick_utime_;
+    flood.accepted = false;
+    flood.reason = "flood: " + std::to_string(unlogged_in_window_) +
+                   " refused commands in the last second neither logged nor answered";
+    emit("GLIDER_COMMAND_ACK", flood, latest_tick_utime_);
+  }
+  refused_window_us_ = now;
+  refused_in_window_ = 0;
+  unlogged_in_window_ = 0;
+}
+
 void Telemetry::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-  // The raw message goes into the log whatever it holds: a record of every input consumed.
-  if (log_) log_->write(channel, rbuf->data, static_cast<int>(rbuf->data_size), latest_tick_utime_, mono_us());
   CommandCheck c;
   if (!auth_) {
     c.reason = "no command key configured";
@@ -404,11 +418,22 @@ void Telemetry::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
       c.reason = "command queue full";
     }
   }
+  const std::int64_t now = mono_us();
+  roll_refusal_window(now);
+  // The raw message goes into the log, a record of every input that changed something and of the
+  // first refusals of each second.
+  const bool record = c.accepted || refused_in_window_ < kRefusedLoggedPerSecond;
+  if (!c.accepted) {
+    if (record) ++refused_in_window_; else ++unlogged_in_window_;
+  }
+  if (record && log_) log_->write(channel, rbuf->data, static_cast<int>(rbuf->data_size), latest_tick_utime_, now);
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     if (c.reason.rfind("malformed", 0) == 0) ++stats_.decode_errors;
     if (c.accepted) ++stats_.commands_accepted; else ++stats_.commands_rejected;
+    if (!record) ++stats_.commands_unlogged;
   }
+  if (!record) return;
   glider_msgs::command_ack_t ack{};
   ack.utime = latest_tick_utime_;
   ack.counter = c.counter;

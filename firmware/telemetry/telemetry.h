@@ -39,11 +39,16 @@ struct TelemetryStats {
   std::int64_t decode_errors = 0;
   std::int64_t commands_accepted = 0;
   std::int64_t commands_rejected = 0;
+  std::int64_t commands_unlogged = 0;  // refused past Telemetry::kRefusedLoggedPerSecond
 };
 
 class Telemetry {
  public:
   static constexpr std::size_t kRingSize = 1024;
+  // Refused commands logged raw and answered, per second of wall time; past that they are only
+  // counted, and a summary answer goes out once a second. A flood on GLIDER_COMMAND must not fill
+  // the disk or the operator's link; an accepted command is always logged and answered.
+  static constexpr int kRefusedLoggedPerSecond = 50;
 
   // Opens LCM (throws std::runtime_error when the URL does not work) and the flight log (when
   // enabled). `authenticator` may be null: every command is then refused ("no key").
@@ -72,6 +77,7 @@ class Telemetry {
   void thread_main();
   void handle_record(const TickRecord& r);
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void roll_refusal_window(std::int64_t now_us);  // a new second of refusals; says what it left out
   template <typename Msg>
   void emit(const char* channel, const Msg& m, std::int64_t utime, bool publish = true);
   std::int64_t mono_us() const;
@@ -101,6 +107,9 @@ class Telemetry {
   std::int64_t latest_tick_utime_ = 0;
   bool lockstep_ = false;                                   // run_config_.mode "hil-lockstep"
   std::map<std::string, std::int64_t> last_wall_publish_us_;  // lockstep: per channel
+  std::int64_t refused_window_us_ = INT64_MIN / 2;  // start of the current second of refusals
+  int refused_in_window_ = 0;
+  std::int64_t unlogged_in_window_ = 0;
   // Loop statistics over the current second.
   double lat_max_ = 0.0, lat_sum_ = 0.0, comp_max_ = 0.0, comp_sum_ = 0.0;
   std::int64_t stat_n_ = 0;

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <new>
@@ -212,6 +213,91 @@ TEST(RuntimeHil, OperatorCommandsAreAuthenticatedOverUdpm) {
   for (const std::string& e : rt.summary().events())
     EXPECT_EQ(e.find("actuator_fault"), std::string::npos) << e;
   rt.end();
+}
+
+// A flood on GLIDER_COMMAND from another sender (issue 13): the refusals the log keeps and the
+// answers on the network are bounded per second, the rest only counted, and a real command sent
+// right after the flood is still taken.
+TEST(RuntimeHil, CommandFloodIsBoundedInTheLogAndTheAnswers) {
+  const std::string dir = testing::temp_dir("flood");
+  const std::string url = testing::test_lcm_url(5);
+  Runtime rt(testing::hil_config(dir, url), lockstep());
+  const CommandKey key = load_command_key(dir + "/command.key");
+  lcm::LCM op(url);
+  ASSERT_TRUE(op.good());
+  Acks acks;
+  op.subscribe("GLIDER_COMMAND_ACK", &Acks::on, &acks);
+  rt.begin();
+  for (int i = 0; i < 50 * 5; ++i) rt.lockstep_tick();
+  auto now_us = [] {
+    return std::chrono::duration_cast<std::chrono::microseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  };
+  CommandKey wrong = key;
+  wrong[0] ^= 0x01;
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr int kFlood = 3000;
+  for (int i = 0; i < kFlood; ++i) {
+    glider_msgs::command_t forged{};
+    forged.utime = now_us();
+    forged.counter = 100 + i;
+    forged.command = 2;
+    sign_command(wrong, forged);
+    op.publish("GLIDER_COMMAND", &forged);
+    if (i % 50 == 49) {  // paced so that the receiver sees most of them, not the kernel's drops
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      op.handleTimeout(0);
+    }
+  }
+  // Past the second in which the flood ended: its summary answer goes out.
+  for (int i = 0; i < 300; ++i) op.handleTimeout(5);
+  const double flood_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  glider_msgs::command_t abort{};
+  abort.utime = now_us();
+  abort.counter = 10;
+  abort.command = 2;
+  sign_command(key, abort);
+  op.publish("GLIDER_COMMAND", &abort);
+  bool accepted = false;
+  for (int i = 0; i < 400 && !accepted; ++i) {
+    rt.lockstep_tick();
+    op.handleTimeout(5);
+    for (const auto& a : acks.acks) accepted = accepted || a.accepted;
+  }
+  for (int i = 0; i < 50; ++i) rt.lockstep_tick();
+  const TelemetryStats st = rt.telemetry().stats();
+  const std::string log_path = rt.telemetry().log_path();
+  rt.end();
+  ASSERT_GT(st.commands_rejected, Telemetry::kRefusedLoggedPerSecond * (flood_s + 1.0))
+      << "too few of the flood's datagrams arrived to test the bound";
+  EXPECT_TRUE(accepted) << "the real command after the flood was not taken";
+  EXPECT_EQ(st.commands_accepted, 1);
+  EXPECT_GT(st.commands_unlogged, 0);
+  // Answers: at most the per-second bound in each second the flood lasted, plus the summaries.
+  const double windows = std::ceil(flood_s) + 1.0;
+  int refused_answers = 0, summaries = 0;
+  std::int64_t summarised = 0;
+  for (const auto& a : acks.acks) {
+    if (a.accepted) continue;
+    if (a.reason.rfind("flood: ", 0) == 0) {
+      ++summaries;
+      summarised += std::stoll(a.reason.substr(7));
+    } else {
+      ++refused_answers;
+    }
+  }
+  EXPECT_LE(refused_answers, Telemetry::kRefusedLoggedPerSecond * windows);
+  EXPECT_GE(summaries, 1);
+  EXPECT_EQ(summarised, st.commands_unlogged) << "every unlogged refusal is in a summary";
+  // The log: the accepted command and at most the bound of refusals each second.
+  lcm::LogFile log(log_path, "r");
+  ASSERT_TRUE(log.good()) << log_path;
+  int logged = 0;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e; e = log.readNextEvent())
+    if (e->channel == "GLIDER_COMMAND") ++logged;
+  EXPECT_LE(logged, 1 + Telemetry::kRefusedLoggedPerSecond * windows);
+  EXPECT_EQ(logged, st.commands_accepted + st.commands_rejected - st.commands_unlogged);
 }
 
 }  // namespace

@@ -51,12 +51,12 @@ def test_small_campaign_on_a_local_cluster(tmp_path):
     out = tmp_path / "campaign"
     args = campaign.parse_args([
         "--gliderd", str(GLIDERD), "--mission", str(mission), "--out", str(out),
-        "--kinds", "leak,battery_sag,forged_command", "--missions", "2", "--seed", "7",
+        "--kinds", "leak,battery_sag,forged_command,config_error,mission_error", "--missions", "2", "--seed", "7",
         "--fault-window", "20,40", "--workers", "2", "--threads", "--timeout", "90",
         "--lcm-port-base", str(30000 + os.getpid() % 20000)])
     df = campaign.run_campaign(args)
 
-    assert len(df) == 6
+    assert len(df) == 10
     for c in COLUMNS:
         assert c in df.columns, c
     assert (out / "campaign.csv").exists() and (out / "campaign.png").exists()
@@ -78,4 +78,7 @@ def test_small_campaign_on_a_local_cluster(tmp_path):
     forged = df[df.kind == "forged_command"]
     assert (~forged["abort_taken"]).all() and (forged["final_mode"] == "complete").all()
     assert (forged["commands_accepted"] == 0).all() and (forged["commands_refused"] >= 1).all()
+    # Files with errors: refused before anything moves, exit 2 naming the file, no flight log.
+    files = df[df.kind.isin(["config_error", "mission_error"])]
+    assert (files["exit_code"] == 2).all() and files["refused"].all(), files[["mission", "what", "stderr_tail"]]
     assert df["as_expected"].all(), df[["mission", "expected", "abort_condition", "surfaced", "final_mode"]]

@@ -23,7 +23,8 @@ def read_log(out_dir):
     from glider_msgs import command_ack_t, hil_fault_t, mission_status_t, supervisor_event_t, vehicle_state_t
 
     r = {"events": [], "acks": [], "faults": [], "last_depth": None, "first_tick_utime": None, "last_tick_utime": None,
-         "last_mode": None, "read_error": "", "log_files": 0, "log_bytes": 0}
+         "last_mode": None, "read_error": "", "log_files": 0, "log_bytes": 0, "max_file_bytes": 0,
+         "commands_logged": 0}
     files = log_files(out_dir)
     r["log_files"] = len(files)
     if not files:
@@ -31,6 +32,7 @@ def read_log(out_dir):
         return r
     for path in files:
         r["log_bytes"] += os.path.getsize(path)
+        r["max_file_bytes"] = max(r["max_file_bytes"], os.path.getsize(path))
         try:
             log = lcm.EventLog(path, "r")
             for ev in log:
@@ -49,6 +51,8 @@ def read_log(out_dir):
                 elif ch == "HIL_FAULT":
                     m = hil_fault_t.decode(ev.data)
                     r["faults"].append((m.utime, m.kind, bool(m.applied)))
+                elif ch == "GLIDER_COMMAND":
+                    r["commands_logged"] += 1
                 elif ch == "GLIDER_COMMAND_ACK":
                     m = command_ack_t.decode(ev.data)
                     r["acks"].append((m.utime, bool(m.accepted), m.reason))

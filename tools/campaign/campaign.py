@@ -94,12 +94,27 @@ def run_mission(spec, opts):
     out.mkdir(parents=True, exist_ok=True)
     for p in out.glob("*.lcmlog"):
         p.unlink()
-    (out / "faults.yaml").write_text(yaml.safe_dump({"faults": [spec["fault"]]}, sort_keys=False))
+    kind = spec["kind"]
+    params = spec["fault"].get("params", {})
     cfg = mission_config(opts["config"], out, spec["hil_seed"])
+    mission = opts["mission"]
     url = f"udpm://239.255.76.67:{opts['lcm_port_base'] + spec['global_index']}?ttl=0"
-    cmd = [opts["gliderd"], "--config", cfg, "--hil", "--lockstep", "--mission", opts["mission"],
-           "--key", opts["key"], "--out", str(out), "--lcm-url", url, "--faults", str(out / "faults.yaml"),
-           "--linger", str(opts["linger"])]
+    bad_file = None
+    if kind in ("config_error", "mission_error"):
+        import file_errors
+        if kind == "mission_error":
+            mission = str(out / "mission.yaml")
+            pathlib.Path(mission).write_text(pathlib.Path(opts["mission"]).read_text())
+        bad_file = cfg if kind == "config_error" else mission
+        text, what = file_errors.mutate(pathlib.Path(bad_file).read_text(), params["mutation"],
+                                        random.Random(params["pick"]))
+        pathlib.Path(bad_file).write_text(text)
+        spec["fault"]["params"]["what"] = what
+    cmd = [opts["gliderd"], "--config", cfg, "--hil", "--lockstep", "--mission", mission,
+           "--key", opts["key"], "--out", str(out), "--lcm-url", url, "--linger", str(opts["linger"])]
+    if kind not in fault_kinds.RUNNER_KINDS:
+        (out / "faults.yaml").write_text(yaml.safe_dump({"faults": [spec["fault"]]}, sort_keys=False))
+        cmd += ["--faults", str(out / "faults.yaml")]
     if opts["duration"] > 0:
         cmd += ["--duration", str(opts["duration"])]
     if opts["max_sim_s"] > 0:
@@ -112,13 +127,31 @@ def run_mission(spec, opts):
     stdout = stderr = ""
     rc = None
     hung = False
+    flooder = None
+    preexec = None
+    if kind == "lcm_flood":
+        env = dict(os.environ, PYTHONPATH=opts["gen_python"])
+        flooder = subprocess.Popen([sys.executable, str(HERE / "flood.py"), url, str(params["rate_hz"])],
+                                   stdout=subprocess.PIPE, text=True, env=env)
+    elif kind == "disk_full":
+        import resource
+        limit = int(params["file_bytes"])
+        preexec = lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))  # noqa: E731
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=opts["timeout"])
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=opts["timeout"], preexec_fn=preexec)
         rc, stdout, stderr = p.returncode, p.stdout, p.stderr
     except subprocess.TimeoutExpired as e:  # subprocess.run has killed it (SIGKILL)
         hung = True
         stdout = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
         stderr = e.stderr.decode() if isinstance(e.stderr, bytes) else (e.stderr or "")
+    flood_sent = None
+    if flooder is not None:
+        flooder.terminate()
+        try:
+            flood_sent = int((flooder.communicate(timeout=10)[0] or "0").strip() or 0)
+        except (subprocess.TimeoutExpired, ValueError):
+            flooder.kill()
+            flooder.communicate()
     row["wall_s"] = round(time.monotonic() - t_start, 2)
     row["exit_code"] = rc
     row["hung"] = hung
@@ -129,6 +162,8 @@ def run_mission(spec, opts):
     m = re.search(r"fault 0 \S+ applied utime=(\d+)", stderr)
     fault_utime = int(m.group(1)) if m else None
     row["fault_applied"] = fault_utime is not None
+    if kind in fault_kinds.RUNNER_KINDS:
+        return finish_runner_kind(row, spec, opts, out, rc, hung, stdout, stderr, flood_sent, bad_file)
     m = re.search(r"simulated time\s+([0-9.]+) s", stdout)
     run_seconds = float(m.group(1)) if m else None
     row["run_s"] = run_seconds
@@ -136,6 +171,57 @@ def run_mission(spec, opts):
     row["capped"] = bool(run_seconds is not None and opts["max_sim_s"] > 0 and run_seconds >= opts["max_sim_s"] - 0.05)
     log = analyse.read_log(str(out))
     row.update(analyse.judge(spec["kind"], spec["expected"], fault_utime, log, run_seconds))
+    row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
+                              and row["log_complete"] and row["fault_in_log"])
+    row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300] if (hung or row["crashed"]) else ""
+    if opts["keep"] == "none" or (opts["keep"] == "failed" and row["as_expected"]):
+        for p in out.glob("*.lcmlog"):
+            p.unlink()
+    return row
+
+
+def finish_runner_kind(row, spec, opts, out, rc, hung, stdout, stderr, flood_sent, bad_file):
+    """The verdict for the kinds the runner makes around gliderd (faults.RUNNER_KINDS)."""
+    import analyse
+    kind = spec["kind"]
+    row["params"] = str(spec["fault"].get("params", {}))[:200]
+    m = re.search(r"simulated time\s+([0-9.]+) s", stdout)
+    run_seconds = float(m.group(1)) if m else None
+    row["run_s"] = run_seconds
+    row["capped"] = bool(run_seconds is not None and opts["max_sim_s"] > 0 and run_seconds >= opts["max_sim_s"] - 0.05)
+    if kind in ("config_error", "mission_error"):
+        # Refused before anything moves: exit 2, the file named, no flight log.
+        row["crashed"] = (not hung) and rc not in (0, 2)
+        row["fault_applied"] = True
+        row["refused"] = rc == 2 and bad_file in stderr
+        logs = analyse.log_files(str(out))
+        row.update({"abort_taken": False, "detect_s": None, "abort_s": None, "abort_after_detect_s": None,
+                    "surfaced": True, "log_complete": not logs, "fault_in_log": True, "final_mode": "refused",
+                    "abort_condition": "", "detect_condition": "", "log_error": "",
+                    "what": spec["fault"]["params"].get("what", "")})
+        row["as_expected"] = bool(row["refused"] and not logs and not hung)
+        row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300]
+        return row
+    log = analyse.read_log(str(out))
+    row.update(analyse.judge(kind, spec["expected"], None, log, run_seconds))
+    if kind == "lcm_flood":
+        # Applied: the flooder sent; in the log: its messages (the first of each second's refusals).
+        row["flood_sent"] = flood_sent
+        row["fault_applied"] = bool(flood_sent)
+        row["fault_in_log"] = log["commands_logged"] > 0
+        row["commands_as_expected"] = row["commands_accepted"] == 0 and row["commands_refused"] >= 1
+        row["as_expected"] = bool(row["as_expected"] and row["commands_as_expected"])
+    else:  # disk_full: the run flies on; every file reads; the losses are counted, not hidden
+        m = re.search(r"(\d+) records dropped", stdout)
+        dropped = int(m.group(1)) if m else None
+        row["log_dropped"] = dropped
+        row["fault_applied"] = True
+        limit = int(spec["fault"]["params"]["file_bytes"])
+        # A file that reached the limit is where the fault acted (EFBIG); then the runtime must
+        # have counted what it lost. A log that stayed under the limit met no fault.
+        row["disk_full_hit"] = log["max_file_bytes"] >= limit
+        row["fault_in_log"] = bool(dropped) if row["disk_full_hit"] else True
+        row["log_complete"] = not log["read_error"]
     row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
                               and row["log_complete"] and row["fault_in_log"])
     row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300] if (hung or row["crashed"]) else ""

@@ -4,7 +4,8 @@ Each kind draws its time, duration and parameters from a seeded generator, and s
 expected of the runtime for the fault it drew:
   "abort"   the supervisor must catch it and surface the vehicle;
   "nominal" the runtime must ride it out: no abort, the mission completes;
-  "either"  an abort is allowed (the fault may or may not reach a limit), surfacing is not optional.
+  "either"  an abort is allowed (the fault may or may not reach a limit), surfacing is not optional;
+  "refused" a file with errors: gliderd refuses it before anything moves (exit 2, the file named).
 Thresholds come from the mission's abort persistences (controller/mission.h: sensors 5 s,
 actuators 5 s, battery 10 s, leak 1 s, depth 2 s) and the drivers' stale times.
 """
@@ -12,6 +13,10 @@ import random
 
 # Kinds whose injection needs real time (a CPU hog has nothing to overrun in lockstep).
 REALTIME_ONLY = {"cpu_hog"}
+# Kinds the runner makes itself, around gliderd rather than inside it (campaign.py): another
+# process flooding the command channel, a file-size limit on the process (the log's writes fail
+# as on a full disk), and config or mission files with errors (tools/campaign/file_errors.py).
+RUNNER_KINDS = {"lcm_flood", "disk_full", "config_error", "mission_error"}
 COMMAND_KINDS = {"malformed_command", "forged_command", "replayed_command", "wall_clock_jump"}
 
 
@@ -92,6 +97,21 @@ def draw(kind, rng: random.Random, t_min, t_max):
         p = {"mode": rng.choice(["crc", "zeros"])}
         dur = rng.choice([round(rng.uniform(1.0, 3.0), 1), 0.0])
         exp = "nominal" if dur > 0 else "either"
+    elif kind == "lcm_flood":
+        at = 0.0  # from before the start to the end: the whole mission under the flood
+        p = {"rate_hz": rng.randint(2000, 20000)}
+        exp = "nominal"
+    elif kind == "disk_full":
+        # RLIMIT_FSIZE: each log file stops growing at this size (EFBIG), as on a full disk; the
+        # runtime retries a fresh file at its flush interval and counts what it drops.
+        at = 0.0
+        p = {"file_bytes": rng.randint(200_000, 20_000_000)}
+        exp = "nominal"
+    elif kind in ("config_error", "mission_error"):
+        import file_errors
+        at = 0.0
+        p = {"mutation": rng.choice(file_errors.MUTATIONS), "pick": rng.randint(0, 2**31 - 1)}
+        exp = "refused"
     elif kind == "cpu_hog":
         p = {"threads": rng.randint(1, 4)}
         dur = round(rng.uniform(1.0, 10.0), 1)
@@ -109,7 +129,8 @@ KINDS = [
     "leak", "pressure_stop", "imu_stop", "imu_freeze", "actuator_stall", "actuator_silent", "battery_sag",
     "i2c_hung", "i2c_nack_burst", "i2c_bit_flips", "pressure_spike", "imu_spike", "mag_bad", "prom_bad",
     "can_bus_off", "can_disconnect",
-    "malformed_command", "forged_command", "replayed_command", "wall_clock_jump",
+    "malformed_command", "forged_command", "replayed_command", "wall_clock_jump", "lcm_flood",
+    "disk_full", "config_error", "mission_error",
     "cpu_hog",
 ]
 LOCKSTEP_KINDS = [k for k in KINDS if k not in REALTIME_ONLY]
