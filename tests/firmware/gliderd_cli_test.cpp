@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -48,10 +50,14 @@ std::int64_t monotonic_us() {
       .count();
 }
 
-// Starts gliderd; returns its pid.
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+// Starts gliderd; returns its pid. `file_size_limit` > 0: RLIMIT_FSIZE (ulimit -f) in bytes.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, rlim_t file_size_limit = 0) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (file_size_limit > 0) {
+      const rlimit l{file_size_limit, file_size_limit};
+      ::setrlimit(RLIMIT_FSIZE, &l);
+    }
     std::freopen(log.c_str(), "w", stdout);
     std::freopen(log.c_str(), "a", stderr);
     std::vector<char*> argv{const_cast<char*>(kGliderd.c_str())};
@@ -64,13 +70,15 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
 }
 
 // The newest tick time in the log and whether every event read cleanly to the end.
-std::int64_t last_tick_utime(const std::string& path, int& events) {
+std::int64_t last_tick_utime(const std::string& path, int& events, std::int64_t* first = nullptr) {
   lcm::LogFile log(path, "r");
   std::int64_t last = -1;
   events = 0;
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     ++events;
-    if (e->channel == "GLIDER_TICK_INPUTS") last = std::max(last, e->timestamp);
+    if (e->channel != "GLIDER_TICK_INPUTS") continue;
+    last = std::max(last, e->timestamp);
+    if (first && (*first < 0 || e->timestamp < *first)) *first = e->timestamp;
   }
   return last;
 }
@@ -138,6 +146,41 @@ TEST(GliderdCli, LogReadsToWithinAboutASecondOfASigkill) {
   std::printf("log readable up to %.3f s before the SIGKILL (%d events)\n", lost_s, events);
   EXPECT_LT(lost_s, 1.5);  // flush every 1.0 s, plus the telemetry thread's lag
   EXPECT_GE(lost_s, 0.0);
+}
+
+// A disk that fills (issue 13): the kernel refuses the log's writes past a file size (RLIMIT_FSIZE,
+// EFBIG, as a full disk refuses them with ENOSPC). The process must not die of SIGXFSZ, the run
+// flies on to its end, the log comes back in a fresh file when it can, and what it lost is counted.
+TEST(GliderdCli, LogWritesRefusedByTheKernelAreCountedAndTheRunFliesOn) {
+  const std::string dir = testing::temp_dir("fsize");
+  testing::write_key(dir);
+  const std::string cfg = write_config(dir, testing::hil_config_text(dir, testing::test_lcm_url(16)));
+  const double run_s = 6.0;
+  constexpr rlim_t kLimit = 60000;
+  const pid_t pid = spawn({"--config", cfg, "--hil", "--realtime", "--duration", "6"}, dir + "/out.txt", kLimit);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  std::ifstream in(dir + "/out.txt");
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "status " << st << "\n" << out;
+  const auto at = out.find(" records dropped");
+  ASSERT_NE(at, std::string::npos) << out;
+  const long dropped = std::stol(out.substr(out.rfind(' ', at - 1) + 1));
+  EXPECT_GT(dropped, 0) << out;
+  // Every file reads; together they reach the end of the run.
+  std::int64_t first = -1, last = -1;
+  int files = 0;
+  for (int i = 0; i < 100; ++i) {
+    const std::string p = dir + (i == 0 ? "/run.lcmlog" : "/run." + std::to_string(i) + ".lcmlog");
+    if (::access(p.c_str(), R_OK) != 0) continue;
+    ++files;
+    int events = 0;
+    last = std::max(last, last_tick_utime(p, events, &first));
+    EXPECT_GT(events, 0) << p;
+  }
+  EXPECT_GE(files, 2) << "the log did not start a fresh file after the refusal";
+  ASSERT_GT(first, 0);
+  EXPECT_GT(static_cast<double>(last - first) * 1e-6, run_s - 1.5) << "the log did not come back";
 }
 
 }  // namespace
