@@ -19,6 +19,7 @@ so missions on the same host do not hear each other.
 """
 import argparse
 import hashlib
+import json
 import os
 import pathlib
 import random
@@ -379,10 +380,14 @@ def run_campaign(a):
         from dask.distributed import as_completed
         futs = [client.submit(run_mission, s, opts, key=f"mission-{s['name']}-{a.seed}", pure=False) for s in specs]
         rows = []
-        for f in as_completed(futs):
-            rows.append(f.result())
-            print(f"[campaign] {len(rows)}/{len(specs)} {rows[-1]['mission']}: "
-                  f"{'ok' if rows[-1]['as_expected'] else 'NOT as expected'}", file=sys.stderr, flush=True)
+        # Each row as it comes (one JSON line): a campaign stopped early keeps what it ran.
+        with open(out / "campaign.partial.jsonl", "w") as partial:
+            for f in as_completed(futs):
+                rows.append(f.result())
+                partial.write(json.dumps(rows[-1], default=str) + "\n")
+                partial.flush()
+                print(f"[campaign] {len(rows)}/{len(specs)} {rows[-1]['mission']}: "
+                      f"{'ok' if rows[-1]['as_expected'] else 'NOT as expected'}", file=sys.stderr, flush=True)
     finally:
         client.close()
         if cluster is not None:
