@@ -378,7 +378,9 @@ def run_campaign(a):
     client, cluster = make_client(a)
     try:
         from dask.distributed import as_completed
-        futs = [client.submit(run_mission, s, opts, key=f"mission-{s['name']}-{a.seed}", pure=False) for s in specs]
+        # Round robin over the kinds: a campaign stopped early has some missions of every kind.
+        order = sorted(specs, key=lambda s: (s["index"], s["global_index"]))
+        futs = [client.submit(run_mission, s, opts, key=f"mission-{s['name']}-{a.seed}", pure=False) for s in order]
         rows = []
         # Each row as it comes (one JSON line): a campaign stopped early keeps what it ran.
         with open(out / "campaign.partial.jsonl", "w") as partial:
