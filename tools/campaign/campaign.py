@@ -181,6 +181,12 @@ def run_mission(spec, opts):
     return row
 
 
+def summary_end(stdout):
+    """(mode, depth m) from the `end` line of gliderd's HIL run summary, or None."""
+    m = re.search(r"^\s+end\s+(\w+), depth (-?[0-9.]+) m", stdout, re.M)
+    return (m.group(1), float(m.group(2))) if m else None
+
+
 def finish_runner_kind(row, spec, opts, out, rc, hung, stdout, stderr, flood_sent, bad_file):
     """The verdict for the kinds the runner makes around gliderd (faults.RUNNER_KINDS)."""
     import analyse
@@ -223,6 +229,13 @@ def finish_runner_kind(row, spec, opts, out, rc, hung, stdout, stderr, flood_sen
         row["disk_full_hit"] = log["max_file_bytes"] >= limit
         row["fault_in_log"] = bool(dropped) if row["disk_full_hit"] else True
         row["log_complete"] = not log["read_error"]
+        # The log has gaps by design here: the end of the run is what gliderd's summary says.
+        end = summary_end(stdout)
+        if end is not None:
+            row["final_mode"], row["final_depth_m"] = end
+            row["surfaced"] = end[1] < analyse.SURFACED_DEPTH_M
+            ok = row["final_mode"] == "complete" and row["surfaced"] and not row["abort_taken"]
+            row["as_expected"] = bool(ok and not row["tripped_before_fault"])
     row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
                               and row["log_complete"] and row["fault_in_log"])
     row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300] if (hung or row["crashed"]) else ""
