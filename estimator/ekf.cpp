@@ -24,6 +24,12 @@ const EstimatorConfig& validated(const EstimatorConfig& c) {
 
 Ekf::Ekf(const model::VehicleParams& vehicle, const EstimatorConfig& config)
     : cfg_(validated(config)), process_(vehicle, cfg_) {
+  init_covariances();
+}
+
+Ekf::Ekf(const EstimatorConfig& config) : cfg_(validated(config)), process_(cfg_) { init_covariances(); }
+
+void Ekf::init_covariances() {
   auto set = [&](int i, int n, double sigma) {
     for (int k = 0; k < n; ++k) var_max_[static_cast<std::size_t>(i + k)] = sigma * sigma;
   };
@@ -47,13 +53,15 @@ void Ekf::reset() {
   imu_.clear();
   pressure_.clear();
   gps_.clear();
+  attitude_.clear();
+  water_velocity_.clear();
   monitors_ = {};
   act_ = {};
   act_held_ = {};
   last_motion_utime_ = 0;
   act_utime_ = 0;
   have_act_ = false;
-  have_imu_ = have_mag_ = have_pressure_ = have_gps_ = false;
+  have_imu_ = have_mag_ = have_pressure_ = have_gps_ = have_attitude_ = false;
   est_ = Estimate{};
   est_.n_states = kN;
   health_ = EstimatorHealth{};
@@ -154,18 +162,57 @@ void Ekf::ingest(const EstimatorInput& in) {
       have_gps_ = true;
     }
   }
+  if (in.attitude_new) {
+    const AttitudeMeasurement& m = in.attitude;
+    if (!m.valid || !m.euler.allFinite() || !(m.sigma.minCoeff() > 0.0) || !m.sigma.allFinite()) {
+      ++health_.invalid_samples;
+    } else if (initialised_ && m.utime <= t_) {
+      ++health_.late_samples;
+    } else {
+      Monitor& atm = mon(EstimatorSensor::kAttitude);
+      check_frozen(atm, m.euler);
+      atm.last_utime = m.utime;
+      if (initialised_ && !attitude_.push({m})) ++health_.buffer_overflows;
+      first_attitude_ = m;
+      have_attitude_ = true;
+    }
+  }
+  if (in.water_velocity_new) {
+    const WaterVelocityMeasurement& m = in.water_velocity;
+    if (!m.valid || !m.v_body.allFinite() || !(m.sigma.minCoeff() > 0.0) || !m.sigma.allFinite()) {
+      ++health_.invalid_samples;
+    } else if (initialised_ && m.utime <= t_) {
+      ++health_.late_samples;
+    } else {
+      mon(EstimatorSensor::kWaterVelocity).last_utime = m.utime;
+      if (initialised_ && !water_velocity_.push({m})) ++health_.buffer_overflows;
+    }
+  }
 }
 
 void Ekf::try_initialise() {
-  if (!(have_imu_ && have_mag_ && have_pressure_)) return;
-  const Eigen::Vector3d f = first_imu_.specific_force;
-  if (!(f.norm() > 0.5 * cfg_.gravity)) return;
-  // Tilt from gravity: f = -g R^T e3 at rest.
-  const double phi = std::atan2(-f.y(), -f.z());
-  const double theta = std::atan2(f.x(), std::sqrt(f.y() * f.y() + f.z() * f.z()));
-  const Eigen::Quaterniond tilt = model::quaternion_from_euler(phi, theta, 0.0);
-  const Eigen::Vector3d b = cfg_.soft_iron * (first_mag_ - cfg_.hard_iron);
-  const double psi = heading_from_field(b, tilt, cfg_.declination);
+  // From the IMU (tilt from gravity, heading from the magnetometer) or, without one, from an
+  // attitude measurement.
+  const bool from_imu = have_imu_ && have_mag_;
+  if (!((from_imu || have_attitude_) && have_pressure_)) return;
+  double phi = 0.0, theta = 0.0, psi = 0.0;
+  std::int64_t t0 = 0;
+  if (from_imu) {
+    const Eigen::Vector3d f = first_imu_.specific_force;
+    if (!(f.norm() > 0.5 * cfg_.gravity)) return;
+    // Tilt from gravity: f = -g R^T e3 at rest.
+    phi = std::atan2(-f.y(), -f.z());
+    theta = std::atan2(f.x(), std::sqrt(f.y() * f.y() + f.z() * f.z()));
+    const Eigen::Quaterniond tilt = model::quaternion_from_euler(phi, theta, 0.0);
+    const Eigen::Vector3d b = cfg_.soft_iron * (first_mag_ - cfg_.hard_iron);
+    psi = heading_from_field(b, tilt, cfg_.declination);
+    t0 = first_imu_.utime;
+  } else {
+    phi = first_attitude_.euler.x();
+    theta = first_attitude_.euler.y();
+    psi = first_attitude_.euler.z();
+    t0 = first_attitude_.utime;
+  }
   x_ = NavState{};
   x_.q = model::quaternion_from_euler(phi, theta, psi);
   x_.p.z() = cfg_.depth_from_pressure(first_pressure_.pressure);
@@ -189,14 +236,16 @@ void Ekf::try_initialise() {
   var(kIdxBa, 3, cfg_.initial_accel_bias_sigma);
   var(kIdxC, 2, cfg_.initial_current_sigma);
   var(kIdxMb, 1, cfg_.initial_buoyancy_sigma);
-  t_ = first_imu_.utime;
-  gyro_held_ = first_imu_.angular_rate;
+  t_ = t0;
+  gyro_held_ = from_imu ? first_imu_.angular_rate : Eigen::Vector3d::Zero();
   act_held_ = act_;
   last_motion_utime_ = t_;
   J_valid_ = false;
   imu_.clear();
   pressure_.clear();
   gps_.clear();
+  attitude_.clear();
+  water_velocity_.clear();
   initialised_ = true;
   clamp_covariance();
 }
@@ -387,9 +436,29 @@ void Ekf::fuse_gps(const GpsEntry& e) {
   }
 }
 
+void Ekf::fuse_attitude(const AttitudeEntry& e) {
+  propagate_to(e.m.utime);
+  const Monitor& am = mon(EstimatorSensor::kAttitude);
+  if (am.frozen || am.stopped) return;
+  MeasJacobian<3> H;
+  const Eigen::Vector3d h = euler_model(x_, &H);
+  Eigen::Vector3d y = e.m.euler - h;
+  for (int k = 0; k < 3; ++k) y(k) = wrap_pi(y(k));
+  fuse<3>(EstimatorSensor::kAttitude, y, H, e.m.sigma.cwiseAbs2(), cfg_.attitude_gate, cfg_.gate_failures_for_fault,
+          e.m.utime);
+}
+
+void Ekf::fuse_water_velocity(const WaterVelocityEntry& e) {
+  propagate_to(e.m.utime);
+  MeasJacobian<3> H;
+  const Eigen::Vector3d y = e.m.v_body - water_velocity_model(x_, &H);
+  fuse<3>(EstimatorSensor::kWaterVelocity, y, H, e.m.sigma.cwiseAbs2(), cfg_.water_velocity_gate,
+          cfg_.gate_failures_for_fault, e.m.utime);
+}
+
 void Ekf::process_events(std::int64_t t_fusion) {
   for (;;) {
-    // The oldest buffered sample not newer than the fusion time; ties: IMU, pressure, GPS.
+    // The oldest buffered sample not newer than the fusion time; ties: IMU, pressure, GPS, attitude, water velocity.
     std::int64_t best = t_fusion + 1;
     int which = -1;
     if (imu_.size > 0 && imu_.front().m.utime < best) {
@@ -404,6 +473,14 @@ void Ekf::process_events(std::int64_t t_fusion) {
       best = gps_.front().m.utime;
       which = 2;
     }
+    if (attitude_.size > 0 && attitude_.front().m.utime < best) {
+      best = attitude_.front().m.utime;
+      which = 3;
+    }
+    if (water_velocity_.size > 0 && water_velocity_.front().m.utime < best) {
+      best = water_velocity_.front().m.utime;
+      which = 4;
+    }
     if (which < 0) break;
     if (which == 0) {
       const ImuEntry e = imu_.front();
@@ -413,10 +490,18 @@ void Ekf::process_events(std::int64_t t_fusion) {
       const PressureEntry e = pressure_.front();
       pressure_.pop();
       fuse_pressure(e);
-    } else {
+    } else if (which == 2) {
       const GpsEntry e = gps_.front();
       gps_.pop();
       fuse_gps(e);
+    } else if (which == 3) {
+      const AttitudeEntry e = attitude_.front();
+      attitude_.pop();
+      fuse_attitude(e);
+    } else {
+      const WaterVelocityEntry e = water_velocity_.front();
+      water_velocity_.pop();
+      fuse_water_velocity(e);
     }
   }
   // Without IMU samples (stopped) the filter still moves on, in steps of at least max_step.

@@ -24,6 +24,9 @@ class Ekf {
  public:
   // Throws std::invalid_argument on a bad config (EstimatorConfig::validate) or vehicle.
   Ekf(const model::VehicleParams& vehicle, const EstimatorConfig& config);
+  // The kinematic process (config.process_model == kKinematic, docs/estimator.md "Real data:
+  // comet"): no vehicle model; driven by attitude and through-water velocity measurements.
+  explicit Ekf(const EstimatorConfig& config);
 
   void step(const EstimatorInput& in);
   const Estimate& estimate() const { return est_; }
@@ -72,6 +75,12 @@ class Ekf {
     GpsMeasurement m;
     ActuatorSnapshot a;
   };
+  struct AttitudeEntry {
+    AttitudeMeasurement m;
+  };
+  struct WaterVelocityEntry {
+    WaterVelocityMeasurement m;
+  };
   // Fault declaration of one sensor: frozen (bit-identical samples), failing its gate, stopped.
   struct Monitor {
     std::array<double, 3> last{};
@@ -99,6 +108,9 @@ class Ekf {
   void fuse_imu(const ImuEntry& e);
   void fuse_pressure(const PressureEntry& e);
   void fuse_gps(const GpsEntry& e);
+  void fuse_attitude(const AttitudeEntry& e);
+  void fuse_water_velocity(const WaterVelocityEntry& e);
+  void init_covariances();
   // Gate, test ratio, NIS, fault bookkeeping, then sequential scalar Joseph updates.
   template <int M>
   bool fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, kN>& H,
@@ -123,6 +135,8 @@ class Ekf {
   Ring<ImuEntry, 64> imu_;
   Ring<PressureEntry, 32> pressure_;
   Ring<GpsEntry, 16> gps_;
+  Ring<AttitudeEntry, 32> attitude_;
+  Ring<WaterVelocityEntry, 32> water_velocity_;
   std::array<Monitor, kSensors> monitors_{};
 
   ActuatorSnapshot act_;       // newest measured
@@ -131,7 +145,8 @@ class Ekf {
   std::int64_t act_utime_ = 0;
   bool have_act_ = false;
   // For the initialisation: newest samples seen.
-  bool have_imu_ = false, have_mag_ = false, have_pressure_ = false, have_gps_ = false;
+  bool have_imu_ = false, have_mag_ = false, have_pressure_ = false, have_gps_ = false, have_attitude_ = false;
+  AttitudeMeasurement first_attitude_;
   ImuMeasurement first_imu_;
   Eigen::Vector3d first_mag_ = Eigen::Vector3d::Zero();
   PressureMeasurement first_pressure_;

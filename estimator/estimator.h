@@ -43,6 +43,25 @@ struct GpsMeasurement {
   bool valid = true;
 };
 
+// Attitude from an attitude source other than the filter's own IMU (e.g. a vehicle's AHRS as
+// logged: the real-log replay), ZYX Euler angles (phi roll, theta pitch, psi true heading), with
+// the 1-sigma noise of each angle.
+struct AttitudeMeasurement {
+  std::int64_t utime = 0;                             // us, sample time
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();    // rad
+  Eigen::Vector3d sigma = Eigen::Vector3d::Constant(0.02);  // rad
+  bool valid = true;
+};
+
+// Velocity through the water in body axes (u v w): a DVL's water track, or a flight model's speed
+// through water and angle of attack. 1-sigma per axis.
+struct WaterVelocityMeasurement {
+  std::int64_t utime = 0;                              // us, sample time
+  Eigen::Vector3d v_body = Eigen::Vector3d::Zero();    // m/s
+  Eigen::Vector3d sigma = Eigen::Vector3d::Constant(0.03);  // m/s
+  bool valid = true;
+};
+
 // The actuator positions as measured (CAN status frames), in the model's units.
 struct ActuatorMeasurement {
   std::int64_t utime = 0;
@@ -62,6 +81,10 @@ struct EstimatorInput {
   PressureMeasurement pressure;
   bool gps_new = false;
   GpsMeasurement gps;
+  bool attitude_new = false;
+  AttitudeMeasurement attitude;
+  bool water_velocity_new = false;
+  WaterVelocityMeasurement water_velocity;
   ActuatorMeasurement actuators;
 };
 
@@ -83,7 +106,8 @@ struct Estimate {
 };
 
 // Sensors the health tracks, one bit each in fault_bits.
-enum class EstimatorSensor : int { kGyro = 0, kAccel, kMag, kPressure, kGps, kCount };
+// kAttitude and kWaterVelocity come last: the published health message carries the first five.
+enum class EstimatorSensor : int { kGyro = 0, kAccel, kMag, kPressure, kGps, kAttitude, kWaterVelocity, kCount };
 
 struct EstimatorHealth {
   bool healthy = false;             // false: covariance past its bound, NIS high, or not initialised

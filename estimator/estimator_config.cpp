@@ -30,6 +30,9 @@ void EstimatorConfig::validate() const {
   non_negative(gyro_bias_random_walk, "gyro_bias_random_walk");
   non_negative(accel_bias_random_walk, "accel_bias_random_walk");
   positive(velocity_process_noise, "velocity_process_noise");
+  positive(kinematic_velocity_process_noise, "kinematic_velocity_process_noise");
+  require(process_model == ProcessModelKind::kGliderModel || process_model == ProcessModelKind::kKinematic,
+          "process_model", "must be glider_model or kinematic");
   positive(steady_velocity_process_noise, "steady_velocity_process_noise");
   non_negative(maneuver_hold, "maneuver_hold");
   positive(surface_velocity_process_noise, "surface_velocity_process_noise");
@@ -47,7 +50,8 @@ void EstimatorConfig::validate() const {
   positive(gps_velocity_noise, "gps_velocity_noise");
   positive(gps_min_accuracy, "gps_min_accuracy");
   for (auto [v, n] : {std::pair{accel_gate, "accel_gate"}, {mag_gate, "mag_gate"}, {depth_gate, "depth_gate"},
-                      {gps_gate, "gps_gate"}})
+                      {gps_gate, "gps_gate"},
+                      {attitude_gate, "attitude_gate"}, {water_velocity_gate, "water_velocity_gate"}})
     require(std::isfinite(v) && v >= 1.0, n, "must be >= 1 sigma");
   require(gate_failures_for_fault >= 1, "gate_failures_for_fault", "must be >= 1");
   require(gps_gate_failures_for_fault >= 1, "gps_gate_failures_for_fault", "must be >= 1");
@@ -206,6 +210,9 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"mag_gate", {&c.mag_gate, 1.0, 100.0}},
       {"depth_gate", {&c.depth_gate, 1.0, 100.0}},
       {"gps_gate", {&c.gps_gate, 1.0, 100.0}},
+      {"attitude_gate", {&c.attitude_gate, 1.0, 100.0}},
+      {"water_velocity_gate", {&c.water_velocity_gate, 1.0, 100.0}},
+      {"kinematic_velocity_process_noise", {&c.kinematic_velocity_process_noise, 1e-7, 10.0}},
       {"imu_timeout", {&c.imu_timeout, 1e-3, 60.0}},
       {"pressure_timeout", {&c.pressure_timeout, 1e-3, 60.0}},
       {"depth_reset_after", {&c.depth_reset_after, 0.1, 3600.0}},
@@ -263,6 +270,11 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       const int i = as_int(v, file, key);
       if (i < 1 || i > 100000) fail(file, v.Mark(), key, std::to_string(i) + " out of range [1, 100000]");
       *jt->second = i;
+    } else if (key == "process_model") {
+      const std::string m = v.IsScalar() ? v.Scalar() : std::string();
+      if (m == "glider_model") c.process_model = ProcessModelKind::kGliderModel;
+      else if (m == "kinematic") c.process_model = ProcessModelKind::kKinematic;
+      else fail(file, v.Mark(), key, "expected glider_model or kinematic, got '" + m + "'");
     } else if (key == "hard_iron") {
       const auto l = as_list(v, file, key, 3);
       c.hard_iron = Eigen::Vector3d(l[0], l[1], l[2]);

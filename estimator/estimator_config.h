@@ -21,8 +21,18 @@ struct DensityPoint {
   double density = 1025.0;
 };
 
+// What carries the velocity between measurements (docs/estimator.md): model/'s glider dynamics
+// with a vehicle file, or (a vehicle without one, e.g. a Slocum replayed from its log) a random
+// walk held by a through-water velocity measurement.
+enum class ProcessModelKind { kGliderModel = 0, kKinematic };
+
 struct EstimatorConfig {
   static constexpr int kMaxDensityPoints = 16;
+
+  ProcessModelKind process_model = ProcessModelKind::kGliderModel;
+  // Kinematic process: velocity random walk, m/s^2/sqrt(Hz) (under water; the surface uses
+  // surface_velocity_process_noise).
+  double kinematic_velocity_process_noise = 0.01;
 
   // --- Process noise ---
   double gyro_noise_density = 5.0e-4;       // rad/s/sqrt(Hz): ARW (DS-000189 0.015 dps/rtHz, x2)
@@ -62,6 +72,8 @@ struct EstimatorConfig {
   double mag_gate = 5.0;
   double depth_gate = 5.0;
   double gps_gate = 5.0;
+  double attitude_gate = 5.0;
+  double water_velocity_gate = 5.0;
 
   // --- Fault declaration (per sensor) ---
   int gate_failures_for_fault = 10;  // consecutive gate failures: declared faulty, left out

@@ -1,6 +1,7 @@
 #pragma once
 // Measurement models h(x) and their analytic Jacobians H = dh/d(error state) (docs/estimator.md,
 // "Measurements"). Attitude errors are body-frame rotation vectors: R_true = R (I + [dtheta]x).
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -55,6 +56,33 @@ inline double heading_from_field(const Eigen::Vector3d& b, const Eigen::Quaterni
   const Eigen::Matrix3d Rz_t = Eigen::AngleAxisd(-psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d bl = Rz_t * R * b;
   return std::atan2(-bl.y(), bl.x()) + declination;
+}
+
+// ZYX Euler angles (phi, theta, psi) of the attitude. A body-frame error dtheta moves them as a
+// body rate would: d(euler) = T(phi, theta) dtheta, T the Euler-rate matrix (Fossen 2011, eq. 2.41).
+// Singular at theta = +-90 deg (a glider does not pitch there).
+inline Eigen::Vector3d euler_model(const NavState& x, MeasJacobian<3>* H) {
+  const Eigen::Matrix3d R = x.q.toRotationMatrix();
+  const double phi = std::atan2(R(2, 1), R(2, 2));
+  const double theta = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+  const double psi = std::atan2(R(1, 0), R(0, 0));
+  if (H != nullptr) {
+    const double sp = std::sin(phi), cp = std::cos(phi), ct = std::cos(theta), tt = std::tan(theta);
+    Eigen::Matrix3d T;
+    T << 1.0, sp * tt, cp * tt, 0.0, cp, -sp, 0.0, sp / ct, cp / ct;
+    H->setZero();
+    H->block<3, 3>(0, kIdxTh) = T;
+  }
+  return Eigen::Vector3d(phi, theta, psi);
+}
+
+// Velocity through the water in body axes: the state's v.
+inline Eigen::Vector3d water_velocity_model(const NavState& x, MeasJacobian<3>* H) {
+  if (H != nullptr) {
+    H->setZero();
+    H->block<3, 3>(0, kIdxV) = Eigen::Matrix3d::Identity();
+  }
+  return x.v;
 }
 
 // GPS velocity over ground (N, E) = (R v)_NE + current.

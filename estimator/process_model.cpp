@@ -1,6 +1,7 @@
 #include "estimator/process_model.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace glider::estimator {
@@ -40,11 +41,20 @@ constexpr double kStepZ = 1e-5;      // m
 }  // namespace
 
 GliderProcess::GliderProcess(const model::VehicleParams& vehicle, const EstimatorConfig& config)
-    : plant_(vehicle, make_environment(config), settings()),
+    : plant_(std::in_place, vehicle, make_environment(config), settings()),
       cfg_(config),
       g_(config.gravity),
       r_p2_(vehicle.moving_mass.r_p2),
-      r_p3_(vehicle.moving_mass.r_p3) {}
+      r_p3_(vehicle.moving_mass.r_p3) {
+  if (config.process_model != ProcessModelKind::kGliderModel)
+    throw std::invalid_argument("GliderProcess: a vehicle was given but process_model is kinematic");
+}
+
+GliderProcess::GliderProcess(const EstimatorConfig& config)
+    : cfg_(config), g_(config.gravity), r_p2_(0.0), r_p3_(0.0) {
+  if (config.process_model != ProcessModelKind::kKinematic)
+    throw std::invalid_argument("GliderProcess: process_model glider_model needs a vehicle");
+}
 
 model::State GliderProcess::model_state(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& w) const {
   model::State s;
@@ -60,18 +70,23 @@ model::State GliderProcess::model_state(const NavState& x, const ProcessInput& u
 }
 
 Eigen::Vector3d GliderProcess::v_dot(const NavState& x, const ProcessInput& u) const {
+  if (!plant_) return Eigen::Vector3d::Zero();
   Eigen::Vector3d vd, wd;
-  plant_.accelerations(model_state(x, u, omega(x, u)), Eigen::Vector3d::Zero(), vd, wd);
+  plant_->accelerations(model_state(x, u, omega(x, u)), Eigen::Vector3d::Zero(), vd, wd);
   return vd;
 }
 
 void GliderProcess::jacobian(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& v_dot0,
                              DynamicsJacobian& J) const {
+  if (!plant_) {
+    J = DynamicsJacobian{};
+    return;
+  }
   const Eigen::Vector3d w0 = omega(x, u);
   const model::State s0 = model_state(x, u, w0);
   Eigen::Vector3d vd, wd;
   auto eval = [&](const model::State& s) {
-    plant_.accelerations(s, Eigen::Vector3d::Zero(), vd, wd);
+    plant_->accelerations(s, Eigen::Vector3d::Zero(), vd, wd);
     return vd;
   };
   for (int k = 0; k < 3; ++k) {
@@ -139,6 +154,7 @@ void GliderProcess::add_process_noise(Covariance& P, const NavState& x, const Pr
   for (int k = 0; k < 3; ++k) P(kIdxTh + k, kIdxTh + k) += g2 * dt;
   double v_noise = u.maneuvering ? c.velocity_process_noise : c.steady_velocity_process_noise;
   if (x.p.z() < c.surface_depth) v_noise = c.surface_velocity_process_noise;
+  else if (!plant_) v_noise = c.kinematic_velocity_process_noise;
   else if (std::abs(std::atan2(x.v.z(), x.v.x())) > c.stall_alpha) v_noise = c.stall_velocity_process_noise;
   add(kIdxV, 3, v_noise);
   add(kIdxBg, 3, c.gyro_bias_random_walk);

@@ -4,6 +4,8 @@
 // body velocity it integrates is the velocity through the water (exact for a uniform, steady
 // current: the water frame is then inertial). Driven by the measured actuator positions and the
 // bias-corrected gyro. Position integrates R v + current. Allocation-free after construction.
+#include <optional>
+
 #include <Eigen/Core>
 
 #include "estimator/estimator_config.h"
@@ -38,6 +40,11 @@ class GliderProcess {
  public:
   // Throws std::invalid_argument when the vehicle is unusable (model::Plant's checks).
   GliderProcess(const model::VehicleParams& vehicle, const EstimatorConfig& config);
+  // The kinematic process (config.process_model == kKinematic): no vehicle model, v_dot = 0 and
+  // the velocity a random walk (kinematic_velocity_process_noise) held by a through-water velocity
+  // measurement. Throws std::invalid_argument if the config asks for the glider model.
+  explicit GliderProcess(const EstimatorConfig& config);
+  bool kinematic() const { return !plant_.has_value(); }
 
   // Body angular rate the model sees: gyro - bias (0 when the gyro is left out).
   static Eigen::Vector3d omega(const NavState& x, const ProcessInput& u) {
@@ -58,12 +65,12 @@ class GliderProcess {
   void add_process_noise(Covariance& P, const NavState& x, const ProcessInput& u, double dt) const;
 
   double gravity() const { return g_; }
-  const model::Plant& plant() const { return plant_; }
+  const model::Plant& plant() const { return *plant_; }  // glider-model process only
 
  private:
   model::State model_state(const NavState& x, const ProcessInput& u, const Eigen::Vector3d& w) const;
 
-  model::Plant plant_;
+  std::optional<model::Plant> plant_;  // empty: kinematic process
   EstimatorConfig cfg_;
   double g_;
   double r_p2_, r_p3_;
