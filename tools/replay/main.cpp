@@ -38,8 +38,11 @@ int main(int argc, char** argv) {
   app.add_option("--gps-sigma", gps_sigma, "m")->capture_default_str();
   app.add_option("--csv", csv_out, "write the per-surfacing table here");
   std::string trace_out;
-  double sigma_surface_speed = NAN;
-  app.add_option("--sigma-surface-speed", sigma_surface_speed, "m/s per axis at the surface (default: none given there)");
+  double sigma_surface_speed = 0.1, surface_window = 30.0;
+  app.add_option("--sigma-surface-speed", sigma_surface_speed, "m/s per axis at the surface (nan: none given)")
+      ->capture_default_str();
+  app.add_option("--surface-speed-window", surface_window, "s after surfacing that the speed is still given")
+      ->capture_default_str();
   app.add_option("--trace", trace_out, "write the estimate at every step here (CSV)");
   try {
     app.parse(argc, argv);
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
     ro.constant_speed_mps = const_speed;
     ro.trace_path = trace_out;
     ro.surface_water_velocity_sigma = Eigen::Vector3d::Constant(sigma_surface_speed);
+    ro.surface_speed_window_s = surface_window;
     if (!(ro.attitude_sigma.minCoeff() > 0.0 && sigma_speed > 0.0 && gps_sigma > 0.0))
       throw std::runtime_error("sigmas must be > 0");
     const rn::ReplayResult r = rn::run_replay(log, speed, ro);

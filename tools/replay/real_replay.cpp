@@ -88,7 +88,7 @@ ReplayResult run_replay(const RealLog& log, const FlightSpeed& speed, const Repl
   Eigen::Vector2d last_fix_ne = Eigen::Vector2d::Zero(), cs_ne = Eigen::Vector2d::Zero();
   bool have_fix = false;
   double path_m = 0.0, last_step_t = NAN, last_row_t = NAN;
-  double pitch_held = 0.0, heading_held = 0.0;
+  double pitch_held = 0.0, heading_held = 0.0, surfaced_at = NAN;
 
   std::ofstream trace;
   if (!opt.trace_path.empty()) {
@@ -201,7 +201,13 @@ ReplayResult run_replay(const RealLog& log, const FlightSpeed& speed, const Repl
       heading_held = log.heading_rad[i];
     }
     double U = 0.0, alpha = 0.0;
-    const bool give_speed = !surface || opt.surface_water_velocity_sigma.allFinite();
+    // At the surface the flight model's speed (decaying to 0) is given only for the first
+    // surface_speed_window_s: the glide stops there; after it the hull's drift through the water
+    // (windage, the wind-driven surface layer) is unknown and the velocity walks free.
+    if (!surface) surfaced_at = NAN;
+    else if (!std::isfinite(surfaced_at)) surfaced_at = t;
+    const bool give_speed = !surface || (opt.surface_water_velocity_sigma.allFinite() &&
+                                         t - surfaced_at <= opt.surface_speed_window_s);
     if (give_speed && speed_at(t, U, alpha)) {
       // Body velocity through the water: U along the glide path, gamma = theta + alpha (flight
       // model's sign), so w_body = -U sin(alpha).

@@ -28,9 +28,12 @@ struct ReplayOptions {
   Eigen::Vector3d attitude_sigma{0.02, 0.02, 0.05};  // rad: roll, pitch, heading (compass)
   // Through-water velocity from the flight model, 1 sigma (u, v, w body): under water ...
   Eigen::Vector3d water_velocity_sigma{0.03, 0.03, 0.03};
-  // ... and at the surface (the model says U = 0 there; wind and waves push the hull). NaN: none
-  // given at the surface (the through-water velocity then walks, surface_velocity_process_noise).
-  Eigen::Vector3d surface_water_velocity_sigma = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // ... and at the surface, for the first surface_speed_window_s after surfacing (the glide decays
+  // to U = 0; after that the hull's drift through the water, windage and the wind-driven surface
+  // layer, is unknown: no measurement, the velocity walks with surface_velocity_process_noise).
+  // NaN: none given at the surface.
+  Eigen::Vector3d surface_water_velocity_sigma{0.1, 0.1, 0.1};
+  double surface_speed_window_s = 30.0;
   double surface_depth_m = 1.0;     // shallower: at the surface
   double max_speed_age_s = 10.0;    // the newest flight-model sample at or before t, at most this old
   double gps_sigma_m = 5.0;
