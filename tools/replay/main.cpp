@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   app.add_option("--gps-sigma", gps_sigma, "m")->capture_default_str();
   app.add_option("--csv", csv_out, "write the per-surfacing table here");
   std::string trace_out;
+  bool start_at_dive = false;
+  app.add_flag("--start-at-first-dive", start_at_dive, "start at the last good fix before the first dive");
+  double water_density = NAN;
+  app.add_option("--water-density", water_density, "kg/m^3, overrides the config's water_density");
   double sigma_surface_speed = 0.1, surface_window = 30.0;
   app.add_option("--sigma-surface-speed", sigma_surface_speed, "m/s per axis at the surface (nan: none given)")
       ->capture_default_str();
@@ -67,11 +71,16 @@ int main(int argc, char** argv) {
       throw std::runtime_error(config_path + ": " + e.what());
     }
     ro.config = glider::estimator::parse_estimator_config(node, config_path);
+    if (std::isfinite(water_density)) {
+      ro.config.water_density = water_density;
+      ro.config.validate();
+    }
     ro.attitude_sigma = Eigen::Vector3d(sigma_roll, sigma_pitch, sigma_heading);
     ro.water_velocity_sigma = Eigen::Vector3d::Constant(sigma_speed);
     ro.gps_sigma_m = gps_sigma;
     ro.constant_speed_mps = const_speed;
     ro.trace_path = trace_out;
+    ro.start_at_first_dive = start_at_dive;
     ro.surface_water_velocity_sigma = Eigen::Vector3d::Constant(sigma_surface_speed);
     ro.surface_speed_window_s = surface_window;
     if (!(ro.attitude_sigma.minCoeff() > 0.0 && sigma_speed > 0.0 && gps_sigma > 0.0))
@@ -83,6 +92,7 @@ int main(int argc, char** argv) {
     std::printf("%s log %s: %zu rows, %zu fixes (%d good), %zu on-board DR samples, declination %.4f rad\n",
                 rn::format_name(log.format), log.source.c_str(), log.rows(), log.fixes.size(), good,
                 log.dead_reckoning.size(), log.declination_rad);
+    if (!log.notes.empty()) std::printf("note: %s\n", log.notes.c_str());
     std::printf("attitude samples %d, water-velocity samples %d, fixes given %d, constant-speed DR at %.3f m/s\n",
                 r.attitude_samples, r.water_velocity_samples, r.fixes_given, r.constant_speed_mps);
     std::printf("%-3s %12s %8s %9s %9s %9s %9s %9s %9s %7s %16s\n", "#", "fix_time_s", "under_s", "dist_tw_m",

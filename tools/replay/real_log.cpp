@@ -238,6 +238,16 @@ RealLog load_seaexplorer(const mi::CsvTable& t, const std::string& path, const L
       log.dead_reckoning.push_back({log.time_s[i], lat[i], lon[i]});  // estimated between fixes
     }
   }
+  // A position that under water only repeats the last fix is not a dead reckoning.
+  std::size_t held = 0;
+  for (std::size_t k = 1; k < log.dead_reckoning.size(); ++k)
+    held += log.dead_reckoning[k].lat_deg == log.dead_reckoning[k - 1].lat_deg &&
+            log.dead_reckoning[k].lon_deg == log.dead_reckoning[k - 1].lon_deg;
+  if (log.dead_reckoning.size() > 1 && held > 0.95 * static_cast<double>(log.dead_reckoning.size() - 1)) {
+    log.notes = "lat/lon under water is held at the last fix in " + std::to_string(held) + " of " +
+                std::to_string(log.dead_reckoning.size() - 1) + " samples: no on-board DR in this file";
+    log.dead_reckoning.clear();
+  }
   return log;
 }
 

@@ -40,6 +40,7 @@ struct RealLog {
   std::vector<GpsFix> fixes;                             // time order
   std::vector<DrSample> dead_reckoning;                  // on-board DR under water; empty if none
   double declination_rad = 0.0;                          // true = magnetic + declination
+  std::string notes;                                     // what the loader decided (e.g. no DR)
   std::size_t rows() const { return time_s.size(); }
 };
 

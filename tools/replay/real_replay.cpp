@@ -46,9 +46,20 @@ ReplayResult run_replay(const RealLog& log, const FlightSpeed& speed, const Repl
   if (n == 0) return res;
   const double t0 = log.time_s.front();
 
+  double t_start = -std::numeric_limits<double>::infinity();
+  if (opt.start_at_first_dive) {
+    double first_dive = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i)
+      if (log.depth_m[i] > opt.dive_depth_m) {
+        first_dive = log.time_s[i];
+        break;
+      }
+    for (const GpsFix& f : log.fixes)
+      if (f.good && f.time_s < first_dive) t_start = f.time_s;
+  }
   const GpsFix* first_good = nullptr;
   for (const GpsFix& f : log.fixes)
-    if (f.good) {
+    if (f.good && f.time_s >= t_start) {
       first_good = &f;
       break;
     }
@@ -170,9 +181,11 @@ ReplayResult run_replay(const RealLog& log, const FlightSpeed& speed, const Repl
     path_m = 0.0;
   };
 
+  while (next_fix < log.fixes.size() && log.fixes[next_fix].time_s < t_start) ++next_fix;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = log.time_s[i];
-    if (t > opt.stop_at_s) break;
+    if (t < t_start) continue;
+    if (t >= opt.stop_at_s) break;
     // Good fixes before this row.
     while (next_fix < log.fixes.size() && log.fixes[next_fix].time_s < t && log.fixes[next_fix].time_s < opt.stop_at_s) {
       if (log.fixes[next_fix].good) give_fix(log.fixes[next_fix], estimator::EstimatorInput{});
@@ -244,11 +257,14 @@ ReplayResult run_replay(const RealLog& log, const FlightSpeed& speed, const Repl
       in_dive = false;
     }
   }
-  if (std::isfinite(opt.stop_at_s) && opt.stop_at_s > last_step_t) {
+  // Fixes after the last row (a Seaglider's GPSE comes after its last dive sample).
+  for (; next_fix < log.fixes.size() && log.fixes[next_fix].time_s < opt.stop_at_s; ++next_fix)
+    if (log.fixes[next_fix].good) give_fix(log.fixes[next_fix], estimator::EstimatorInput{});
+  if (std::isfinite(opt.stop_at_s) && opt.stop_at_s - 1e-6 > last_step_t) {
     estimator::EstimatorInput in;
-    in.utime = to_us(opt.stop_at_s, t0);
+    in.utime = to_us(opt.stop_at_s, t0) - 1;  // as the estimate before a fix is taken
     ekf.step(in);
-    after_step(opt.stop_at_s);
+    after_step(opt.stop_at_s - 1e-6);
   }
   res.final_ne = ekf.estimate().position_ned.head<2>();
   for (const GpsFix& f : log.fixes) res.good_fixes += f.good ? 1 : 0;

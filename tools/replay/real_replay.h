@@ -42,8 +42,11 @@ struct ReplayOptions {
   // Constant-speed dead reckoning (what a Slocum does on board, without current): this speed
   // through water along the measured pitch and heading. NaN: the mean flight-model U under water.
   double constant_speed_mps = std::numeric_limits<double>::quiet_NaN();
-  // Causality check: give the filter no row after this time (s) and no fix at or after it; the
-  // filter is then stepped to it and its position returned in ReplayResult::final_ne.
+  // Start at the last good fix before the first dive: what comes before it (on deck, under tow, a
+  // receiver still settling) is not the glider's drift.
+  bool start_at_first_dive = false;
+  // Causality check: give the filter nothing at or after this time (s); the filter is then stepped
+  // to 1 us before it (as at a fix) and its position returned in ReplayResult::final_ne.
   double stop_at_s = std::numeric_limits<double>::infinity();
   std::string trace_path;  // non-empty: a per-step CSV of the estimate
 };
