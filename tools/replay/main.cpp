@@ -95,8 +95,8 @@ int main(int argc, char** argv) {
     if (!log.notes.empty()) std::printf("note: %s\n", log.notes.c_str());
     std::printf("attitude samples %d, water-velocity samples %d, fixes given %d, constant-speed DR at %.3f m/s\n",
                 r.attitude_samples, r.water_velocity_samples, r.fixes_given, r.constant_speed_mps);
-    std::printf("%-3s %12s %8s %9s %9s %9s %9s %9s %9s %7s %16s\n", "#", "fix_time_s", "under_s", "dist_tw_m",
-                "dist_og_m", "ekf_err_m", "ekf_sig_m", "dr_err_m", "const_m", "ratio", "current_NE_mps");
+    std::printf("%-3s %12s %8s %9s %9s %9s %9s %9s %6s %9s %7s %16s\n", "#", "fix_time_s", "under_s", "dist_tw_m",
+                "dist_og_m", "ekf_err_m", "ekf_sig_m", "dr_err_m", "dr_age", "const_m", "ratio", "current_NE_mps");
     std::ofstream csv;
     if (!csv_out.empty()) {
       csv.open(csv_out);
@@ -105,9 +105,9 @@ int main(int argc, char** argv) {
     }
     int k = 0;
     for (const auto& s : r.surfacings) {
-      std::printf("%-3d %12.1f %8.0f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %7.2f %7.3f %8.3f\n", ++k, s.fix_time_s,
+      std::printf("%-3d %12.1f %8.0f %9.1f %9.1f %9.1f %9.1f %9.1f %6.0f %9.1f %7.2f %7.3f %8.3f\n", ++k, s.fix_time_s,
                   s.time_under_s, s.distance_through_water_m, s.distance_over_ground_m, s.ekf_error_m, s.ekf_sigma_m,
-                  s.dr_error_m, s.constant_speed_error_m, s.ratio(), s.current_before.x(), s.current_before.y());
+                  s.dr_error_m, s.fix_time_s - s.dr_time_s, s.constant_speed_error_m, s.ratio(), s.current_before.x(), s.current_before.y());
       if (csv)
         csv << std::fixed << s.fix_time_s << "," << s.time_under_s << "," << s.distance_through_water_m << ","
             << s.distance_over_ground_m << "," << s.ekf_error_m << "," << s.ekf_sigma_m << "," << s.dr_error_m << ","
