@@ -194,10 +194,10 @@ TEST(KinematicEkf, LearnsTheCurrentAtTheSurfacingsAndNavigatesTheNextDive) {
     }
   }
   ASSERT_EQ(errors.size(), 3u);
-  // The current is learnt from the surface drift and the dives: each surfacing ends closer than the
-  // one before, after two the current is known to 0.01 m/s (the simulation asks 0.02), and
+  // The current is learnt from the surface drift and the dives: the second surfacing ends closer
+  // than the first, after two the current is known to 0.01 m/s (the simulation asks 0.02), and
   // the next dive ends within 5 % of its distance: one dive's 2 m fixes at both ends give the
-  // current to ~0.005 m/s, 2.3 m over its 460 s, so 3 sigma is ~7 m (seeds 1-7: 0.9-5.1 m; the 2 %
+  // current to ~0.005 m/s, 2.3 m over its 460 s, so 3 sigma is ~7 m (seeds 1, 2, 3, 5, 7, 24: 0.9-5.1 m; the 2 %
   // of the IMU simulation is not reached on a 4 s log with 2 m fixes). Without a current
   // estimate a dive would end |current| x 460 s = 51 m off.
   for (std::size_t k = 0; k < errors.size(); ++k)
