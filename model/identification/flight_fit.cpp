@@ -76,7 +76,7 @@ Stat misfit(const std::vector<double>& model, const std::vector<double>& measure
   return st;
 }
 
-double split_time_at_fraction(const FlightSeries& s, const FlightDerived& d, double fraction) {
+double split_time_at_fraction(const FlightSeries& s, const FlightDerived& d, double fraction, bool surfacing_only) {
   if (!(fraction > 0.0 && fraction < 1.0)) {
     throw std::runtime_error("flight fit: fit fraction must be in (0, 1), got " + std::to_string(fraction));
   }
@@ -85,10 +85,15 @@ double split_time_at_fraction(const FlightSeries& s, const FlightDerived& d, dou
   std::size_t i = 0;
   while (i < s.size() && s.time_s[i] < target) ++i;
   // Finish the yo under way: stop at the next surfacing or top inflection (pitch from nose up to
-  // nose down), whichever comes first, so that logs with several yos per surfacing split too.
-  while (i < s.size() && d.cycle[i] >= 0 && !(i > 0 && s.pitch_rad[i - 1] > 0.0 && s.pitch_rad[i] <= 0.0)) ++i;
+  // nose down), whichever comes first, so that logs with several yos per surfacing split too;
+  // surfacing_only: at the next surfacing (the dynamic state starts from rest in both parts).
+  const auto top_inflection = [&](std::size_t k) {
+    return !surfacing_only && k > 0 && s.pitch_rad[k - 1] > 0.0 && s.pitch_rad[k] <= 0.0;
+  };
+  while (i < s.size() && d.cycle[i] >= 0 && !top_inflection(i)) ++i;
   if (i + 100 >= s.size()) {
-    throw std::runtime_error("flight fit: no surfacing or top inflection after " + std::to_string(fraction) +
+    throw std::runtime_error(std::string("flight fit: no surfacing") + (surfacing_only ? "" : " or top inflection") +
+                             " after " + std::to_string(fraction) +
                              " of the log leaves data to validate on (try a smaller fraction)");
   }
   return s.time_s[i];
@@ -145,7 +150,7 @@ FitReport fit_once(const FlightSeries& s, const FlightDerived& d, const FlightPa
   const std::size_t m = idx.size() + idx_u.size();
 
   auto residuals = [&](const FlightParams& fp, Eigen::VectorXd& r) {
-    const FlightPrediction pr = predict(fp, s, opt.model);
+    const FlightPrediction pr = predict(fp, s, opt.model, opt.surface_depth_m);
     const std::vector<double> wm = opt.measurement_operator ? as_measured(s, d, pr.w) : pr.w;
     r.resize(static_cast<Eigen::Index>(m));
     Eigen::Index k = 0;
@@ -264,7 +269,7 @@ FitReport fit_once(const FlightSeries& s, const FlightDerived& d, const FlightPa
   }
 
   rep.fit_cost = cost(r, wt);
-  rep.prediction = predict(cur, s, opt.model);
+  rep.prediction = predict(cur, s, opt.model, opt.surface_depth_m);
   rep.w_model = opt.measurement_operator ? as_measured(s, d, rep.prediction.w) : rep.prediction.w;
   rep.w_fit = misfit(rep.w_model, d.w_meas, rep.fit_mask);
   rep.w_validation = misfit(rep.w_model, d.w_meas, rep.validation_mask);

@@ -32,6 +32,9 @@ struct FlightFitOptions {
   // Candidate delays (s) of the pitch/ballast record against the pressure record; the fit is run
   // for each and the one with the least fit cost is kept (Slocum: science vs nav clock).
   std::vector<double> input_delays_s{0.0};
+  // Shallower than this the dynamic model's glider floats at rest (its state is reset): 0.5 m for a
+  // Slocum's pressure sensor; a SeaExplorer reads 1-1.5 m at the surface.
+  double surface_depth_m = 0.5;
 };
 
 struct Stat {
@@ -59,9 +62,11 @@ struct FitReport {
 };
 
 // Split time at fraction f of the log's duration, moved forward to the next surface sample or top
-// inflection (pitch turning nose down), so that no yo is cut. Throws std::runtime_error when
+// inflection (pitch turning nose down), so that no yo is cut; surfacing_only: to the next surface
+// sample only (logs with several yos per surfacing). Throws std::runtime_error when
 // fewer than 100 samples are left after it.
-double split_time_at_fraction(const FlightSeries& s, const FlightDerived& d, double fraction);
+double split_time_at_fraction(const FlightSeries& s, const FlightDerived& d, double fraction,
+                              bool surfacing_only = false);
 
 // Fits options.parameters starting from `initial` on the samples before split_time_s and reports
 // the validation statistics on those after it. Throws std::runtime_error on an unknown parameter

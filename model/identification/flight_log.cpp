@@ -145,10 +145,17 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
     std::snprintf(buf, sizeof buf, "%.9g", v);
     return std::string(buf);
   };
+  // "pitch (rad)" -> "'pitch_rad' (pitch, rad)" when the file's column is known.
+  const auto named = [&](const std::string& role, const std::string& unit) {
+    const auto it = s.column.find(role);
+    return it == s.column.end() || it->second.empty() ? role + " (" + unit + ")"
+                                                      : "'" + it->second + "' (" + role + ", " + unit + ")";
+  };
   // A finite value outside [lo, hi] refuses the log: the column is in another unit.
-  const auto check = [&](std::size_t i, double v, double lo, double hi, const char* column, const char* hint) {
+  const auto check = [&](std::size_t i, double v, double lo, double hi, const char* role, const char* unit,
+                         const char* hint) {
     if (std::isfinite(v) && !(v >= lo && v <= hi)) {
-      throw std::runtime_error(prefix + where(i) + ": column " + column + ": value " + fmt(v) +
+      throw std::runtime_error(prefix + where(i) + ": column " + named(role, unit) + ": value " + fmt(v) +
                                " is out of range [" + fmt(lo) + ", " + fmt(hi) + "] (" + hint + "); refused");
     }
   };
@@ -157,11 +164,11 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
   double max_p = 0.0;
   std::size_t last = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    check(i, s.pitch_rad[i], -r.pitch_abs_max_rad, r.pitch_abs_max_rad, "pitch (rad)", "degrees given as radians?");
-    check(i, s.pressure_pa[i], r.pressure_min_pa, r.pressure_max_pa, "pressure (Pa)", "gauge pressure in Pa");
-    check(i, s.ballast_m3[i], -r.ballast_abs_max_m3, r.ballast_abs_max_m3, "ballast (m^3)", "cc not converted to m^3?");
-    check(i, s.density_kgm3[i], r.density_min, r.density_max, "density (kg/m^3)", "in-situ sea water");
-    check(i, s.speed_mps[i], 0.0, r.speed_max_mps, "speed (m/s)", "speed through the water");
+    check(i, s.pitch_rad[i], -r.pitch_abs_max_rad, r.pitch_abs_max_rad, "pitch", "rad", "degrees given as radians?");
+    check(i, s.pressure_pa[i], r.pressure_min_pa, r.pressure_max_pa, "pressure", "Pa", "gauge pressure in Pa");
+    check(i, s.ballast_m3[i], -r.ballast_abs_max_m3, r.ballast_abs_max_m3, "ballast", "m^3", "cc not converted to m^3?");
+    check(i, s.density_kgm3[i], r.density_min, r.density_max, "density", "kg/m^3", "in-situ sea water");
+    check(i, s.speed_mps[i], 0.0, r.speed_max_mps, "speed", "m/s", "speed through the water");
     if (!std::isfinite(s.time_s[i]) || !std::isfinite(s.pressure_pa[i]) ||
         !std::isfinite(s.pitch_rad[i]) || !std::isfinite(s.ballast_m3[i]) ||
         !std::isfinite(s.density_kgm3[i])) {
@@ -196,9 +203,24 @@ FlightSeries clean_series(FlightSeries s, std::size_t min_rows, const FlightLogR
     max_p = std::max(max_p, s.pressure_pa[i]);
   }
   if (out.size() < min_rows) {
+    // Say which required column is (nearly) empty: that is the usual cause.
+    std::string empty;
+    const std::pair<const char*, const std::vector<double>*> required[] = {
+        {"time", &s.time_s}, {"pressure", &s.pressure_pa}, {"pitch", &s.pitch_rad},
+        {"ballast", &s.ballast_m3}, {"density", &s.density_kgm3}};
+    for (const auto& [role, v] : required) {
+      const auto finite = static_cast<std::size_t>(
+          std::count_if(v->begin(), v->end(), [](double x) { return std::isfinite(x); }));
+      if (finite < min_rows) {
+        const auto it = s.column.find(role);
+        empty += "; column " + (it == s.column.end() || it->second.empty() ? std::string(role)
+                                                                          : "'" + it->second + "' (" + role + ")") +
+                 " has only " + std::to_string(finite) + " values";
+      }
+    }
     throw std::runtime_error(prefix + "only " + std::to_string(out.size()) +
                              " complete rows (time, pressure, pitch, ballast, density), need " +
-                             std::to_string(min_rows));
+                             std::to_string(min_rows) + empty);
   }
   if (max_p < 3.0e4) {
     throw std::runtime_error(prefix + "no dives (pressure never exceeds 3 dbar, max " +

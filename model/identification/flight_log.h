@@ -45,6 +45,9 @@ struct FlightSeries {
   std::vector<double> time_s, pressure_pa, pitch_rad, ballast_m3, density_kgm3, speed_mps, temperature_degc;
   std::vector<int> line;  // optional: source line of each sample (CsvTable::lines), for messages
   std::string source;     // optional: the file, for messages
+  // optional: the file's column behind each series, for messages ("pitch" -> "pitch_rad"); keys
+  // time, pressure, pitch, ballast, density, speed
+  std::map<std::string, std::string> column;
   // What clean_series dropped, for the caller's summary (a log is never shortened silently).
   std::size_t dropped_incomplete = 0;      // a NaN in time, pressure, pitch, ballast or density
   std::size_t dropped_repeated_time = 0;   // the same time as the sample before

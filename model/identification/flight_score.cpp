@@ -66,9 +66,9 @@ Scores score(const FlightSeries& s, const FlightDerived& d, const std::vector<do
 
 Application apply_flight_model(const FlightSeries& s, const FlightDerived& d, const FlightParams& params,
                                FlightModelKind kind, double input_delay_s, bool measurement_operator,
-                               const ScoreRules& rules) {
+                               const ScoreRules& rules, double surface_depth_m) {
   Application a;
-  a.prediction = predict(params, delayed_inputs(s, input_delay_s), kind);
+  a.prediction = predict(params, delayed_inputs(s, input_delay_s), kind, surface_depth_m);
   a.w_model = measurement_operator ? as_measured(s, d, a.prediction.w) : a.prediction.w;
   a.scores = score(s, d, a.w_model, a.prediction.U, {}, rules);
   return a;

@@ -53,6 +53,6 @@ struct Application {
 };
 Application apply_flight_model(const FlightSeries& s, const FlightDerived& d, const FlightParams& params,
                                FlightModelKind kind, double input_delay_s, bool measurement_operator,
-                               const ScoreRules& rules);
+                               const ScoreRules& rules, double surface_depth_m = 0.5);
 
 }  // namespace glider::model::identification

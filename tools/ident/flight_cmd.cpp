@@ -49,6 +49,8 @@ struct FlightOptions {
   std::string pitch_channel = "GLIDER_TRUTH";
   double rho0 = 1025.0;
   double fit_fraction = 0.5;
+  std::string split_at = "yo";
+  double surface_depth = std::nan("");  // --surface-depth: NaN keeps the defaults (cycles 1 m, model 0.5 m)  // --split-at: yo (surfacing or top inflection) or surfacing
   double fit_until = std::nan("");
   std::string model = "dynamic";
   std::string fit = "C_D0,V_g,epsilon";
@@ -115,6 +117,12 @@ mi::FlightSeries from_generic_csv(const mi::CsvTable& t, const FlightOptions& o,
   require_named(o.col_temperature_given, "--col-temperature", o.col_temperature);
   require_named(o.col_conductivity_given, "--col-conductivity", o.col_conductivity);
   mi::FlightSeries s;
+  s.source = o.csv;
+  s.line = t.lines;
+  const bool rho_column = !o.col_density.empty() && t.has(o.col_density);
+  s.column = {{"time", o.col_time}, {"pressure", o.col_depth.empty() ? o.col_pressure : o.col_depth + " x rho0 g"},
+              {"pitch", o.col_pitch}, {"ballast", o.col_ballast}, {"density", rho_column ? o.col_density : ""},
+              {"speed", o.col_speed}};
   s.time_s = t.at(o.col_time, what);
   if (!o.col_depth.empty()) {
     // Depth to gauge pressure with rho0 (EOS pressure term only; the density column is in-situ).
@@ -155,6 +163,13 @@ mi::FlightSeries from_slocum(const FlightOptions& o) {
     return s;
   }
   const mi::CsvTable ctd = read_table(o.ctd, "ctd file");
+  s.source = o.ctd;
+  s.line = ctd.lines;
+  s.column = {{"time", "time_s"}, {"pressure", "pressure_pa"},
+              {"density", ctd.has("density_insitu_kgm3") ? "density_insitu_kgm3" : ""},
+              {"pitch", ctd.has("pitch_corrected_rad") ? "pitch_corrected_rad" : ""},
+              {"ballast", ctd.has("ballast_interp_cc") ? "ballast_interp_cc" : ""},
+              {"speed", ctd.has("speed_through_water_dvl_mps") ? "speed_through_water_dvl_mps" : ""}};
   s.time_s = ctd.at("time_s", "ctd file");
   s.pressure_pa = ctd.at("pressure_pa", "ctd file");
   s.density_kgm3 = density_from_table(ctd, "density_insitu_kgm3", "temperature_degc", "conductivity_spm",
@@ -416,13 +431,17 @@ void print_scores(const mi::Scores& sc, const std::string& part) {
 }
 
 // --params: the fitted model applied to this log, predict only.
+double model_surface_depth(const FlightOptions& o) {
+  return std::isfinite(o.surface_depth) ? o.surface_depth : 0.5;
+}
+
 void run_applied(const FlightOptions& o, const mi::FlightSeries& s, const mi::FlightDerived& d,
                  const std::string& source, double rho_mean) {
   const AppliedParams a = read_params_file(o.params);
   const mi::ScoreRules rules = score_rules(o);
   const mi::Application app =
       mi::apply_flight_model(s, d, a.p, a.model == "steady" ? mi::FlightModelKind::kSteady : mi::FlightModelKind::kDynamic,
-                             a.input_delay_s, !o.raw_w, rules);
+                             a.input_delay_s, !o.raw_w, rules, model_surface_depth(o));
   std::cout << fmt::format("glider-ident flight: {} ({} samples, {} dive-climb cycles, mean density {:.2f} kg/m^3)\n",
                            source, s.size(), d.n_cycles, rho_mean)
             << fmt::format("applied {} (model {}, input delay {:.1f} s): predict only, nothing fitted\n", o.params,
@@ -457,7 +476,7 @@ void run(const FlightOptions& o) {
     source = o.ctd.empty() ? o.nav : o.ctd;
   }
   const mi::FlightSeries s = mi::clean_series(std::move(raw));
-  const mi::FlightDerived d = mi::derive(s);
+  const mi::FlightDerived d = mi::derive(s, 4.0, std::isfinite(o.surface_depth) ? o.surface_depth : 1.0);
   double rho_mean = 0.0;
   for (double r : s.density_kgm3) rho_mean += r;
   rho_mean /= static_cast<double>(s.size());
@@ -466,7 +485,7 @@ void run(const FlightOptions& o) {
     return;
   }
 
-  const double split = std::isfinite(o.fit_until) ? o.fit_until : mi::split_time_at_fraction(s, d, o.fit_fraction);
+  const double split = std::isfinite(o.fit_until) ? o.fit_until : mi::split_time_at_fraction(s, d, o.fit_fraction, o.split_at == "surfacing");
   mi::FlightParams p0;
   p0.mass = o.mass;
   p0.V_g = std::isfinite(o.V_g) ? o.V_g : o.mass / rho_mean;
@@ -491,6 +510,7 @@ void run(const FlightOptions& o) {
   fo.fit_min_depth_m = o.fit_min_depth;
   fo.eval_min_depth_m = o.eval_min_depth;
   fo.measurement_operator = !o.raw_w;
+  fo.surface_depth_m = model_surface_depth(o);
   fo.input_delays_s = {o.input_delay};
   if (o.delay_search > 0.0 && !o.input_delay_given) {
     fo.input_delays_s.clear();
@@ -582,6 +602,15 @@ void add_flight_command(CLI::App& app) {
   auto* ff = cmd->add_option("--fit-fraction", o->fit_fraction,
                              "fit on this first fraction of the log (split moved to the next surfacing)")
                  ->capture_default_str();
+  cmd->add_option("--split-at", o->split_at,
+                  "where --fit-fraction's split moves to: 'yo' (the next surfacing or top inflection) or "
+                  "'surfacing' (the next surfacing only)")
+      ->check(CLI::IsMember({"yo", "surfacing"}))
+      ->capture_default_str();
+  cmd->add_option("--surface-depth", o->surface_depth,
+                  "m: shallower is at the surface, for the cycles and masks and for the dynamic model (at rest); "
+                  "default 1 m and 0.5 m (a Slocum); a SeaExplorer reads 1-1.5 m afloat")
+      ->check(CLI::Range(0.0, 20.0));
   cmd->add_option("--fit-until", o->fit_until, "fit on samples before this time (s, log time base)")->excludes(ff);
   cmd->add_option("--model", o->model, "dynamic (inertia + added mass) or steady (Merckelbach steady state)")
       ->capture_default_str();
@@ -634,7 +663,7 @@ void add_flight_command(CLI::App& app) {
   cmd->add_option("--predictions", o->predictions, "write per-sample measured and modelled w, U (CSV) here");
   auto* params = cmd->add_option("--params", o->params,
                                  "apply this fitted model (an --out file) to the log: predict and score only");
-  for (const char* fit_only : {"--fit", "--fit-fraction", "--fit-until", "--model", "--mass", "--V-g", "--C-D0",
+  for (const char* fit_only : {"--fit", "--fit-fraction", "--split-at", "--fit-until", "--model", "--mass", "--V-g", "--C-D0",
                                "--a-h", "--epsilon", "--area", "--aspect-ratio", "--sweep-deg", "--k1", "--k2",
                                "--pitch-scale", "--pitch-offset", "--V-air", "--alpha-T", "--T-ref", "--huber",
                                "--speed-weight",

@@ -33,6 +33,19 @@ def half_yos(mask, pitch, time_s, max_gap_s=30.0):
     return lab
 
 
+def spikes(t, U, window_s, max_dev):
+    """True where a logged speed is further than max_dev from the median of the logged speeds within
+    +-window_s (all samples, as glider-ident flight's --dvl-median-window rule)."""
+    out = np.zeros(U.size, bool)
+    lo = np.searchsorted(t, t - window_s, side="left")
+    hi = np.searchsorted(t, t + window_s, side="right")
+    for i in np.flatnonzero(np.isfinite(U)):
+        win = U[lo[i]:hi[i]]
+        win = np.sort(win[np.isfinite(win)])
+        out[i] = abs(U[i] - win[win.size // 2]) > max_dev
+    return out
+
+
 def sums(err, lab, n_units):
     ok = np.isfinite(err) & (lab >= 0)
     s2 = np.bincount(lab[ok], weights=err[ok] ** 2, minlength=n_units)
@@ -77,6 +90,10 @@ def main():
     ap.add_argument("--max-depth", type=float, default=np.inf)
     ap.add_argument("--dvl-min-speed", type=float, default=0.0)
     ap.add_argument("--dvl-max-speed", type=float, default=np.inf)
+    ap.add_argument("--dvl-median-window", type=float, default=0.0,
+                    help="s: with --dvl-max-median-dev, drop a DVL speed further than that from the median of the "
+                         "logged speeds within +-this (glider-ident flight's rule of the same name)")
+    ap.add_argument("--dvl-max-median-dev", type=float, default=np.inf, help="m/s (see --dvl-median-window)")
     ap.add_argument("--boot", type=int, default=5000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--markdown", action="store_true", help="print a Markdown table")
@@ -91,6 +108,8 @@ def main():
     w_meas, U_meas = z["w_meas"], z["U_meas"]
     val = z["validation"].astype(bool) & (depth >= a.min_depth) & (depth <= a.max_depth)
     dvl = val & np.isfinite(U_meas) & (U_meas >= a.dvl_min_speed) & (U_meas <= a.dvl_max_speed)
+    if a.dvl_median_window > 0 and np.isfinite(a.dvl_max_median_dev):
+        dvl &= ~spikes(t, U_meas, a.dvl_median_window, a.dvl_max_median_dev)
     lab = half_yos(val, pitch, t)
     n_units = lab.max() + 1
     dive_units = np.array([u for u in range(n_units) if pitch[lab == u][0] < 0])
@@ -124,7 +143,10 @@ def main():
             rows.append((name, metric, r))
 
     print(f"scored: validation part, depth {a.min_depth:g} .. {a.max_depth:g} m; DVL speed "
-          f"{a.dvl_min_speed:g} .. {a.dvl_max_speed:g} m/s; {len(dive_units)} dives, {len(climb_units)} climbs; "
+          f"{a.dvl_min_speed:g} .. {a.dvl_max_speed:g} m/s"
+          + (f", within {a.dvl_max_median_dev:g} m/s of the +-{a.dvl_median_window:g} s median"
+             if a.dvl_median_window > 0 and np.isfinite(a.dvl_max_median_dev) else "")
+          + f" ({int(dvl.sum())} DVL samples); {len(dive_units)} dives, {len(climb_units)} climbs; "
           f"theirs = {a.theirs}; {a.boot} resamples of half-yos (dives and climbs apart), seed {a.seed}")
     if a.markdown:
         print("\n| ours | metric | half-yos | n | ours RMS | theirs RMS | ours - theirs | 95 % CI | CI excludes 0 |")
