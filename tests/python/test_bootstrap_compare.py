@@ -56,3 +56,14 @@ def test_interval_covers_zero_for_two_noisy_models_of_equal_skill():
     e_b = rng.normal(0.0, 0.02, t.size)
     r = bc.compare(e_a, e_b, lab, units, np.random.default_rng(2), 2000)
     assert r["lo"] < 0.0 < r["hi"]
+
+
+def test_spike_rule_flags_a_jump_from_the_running_median_and_not_a_steady_ramp():
+    t = np.arange(200, dtype=float)
+    U = 0.35 - 0.0005 * t  # a glide slowing with depth: 0.1 m/s over 200 s, never a spike
+    U[120:123] = [0.45, 0.55, 0.45]  # a DVL spike: 0.2 m/s in 1 s
+    U[50] = np.nan  # no sample
+    flagged = bc.spikes(t, U, 20.0, 0.05)
+    assert set(np.flatnonzero(flagged)) == {120, 121, 122}
+    # The rule is "further than max_dev from the median of +-window" (the spike top is 0.26 from it).
+    assert not bc.spikes(t, U, 20.0, 0.3).any()

@@ -132,7 +132,7 @@ def main():
     n_units = lab.max() + 1
     dives = np.array([u for u in range(n_units) if pitch[lab == u][0] < 0])
     climbs = np.array([u for u in range(n_units) if pitch[lab == u][0] >= 0])
-    print(f"log {spec['file']}: {t.size} samples; fit on {fit.sum()} samples (t < {t[fit].max():.0f}), "
+    print(f"log {spec['file']}: {t.size} samples; fit on {fit.sum()} samples (the last at t = {t[fit].max():.0f}), "
           f"validation {val.sum()} samples ({len(dives)} dive and {len(climbs)} climb half-yos)")
     shown = ["glider-ident"] + [f"../shared/data/real-glider/{spec['file']}" if c == str(path) else c
                                 for c in cmd[1:] if c not in ("--predictions", str(pred))]
