@@ -74,6 +74,10 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--markdown", action="store_true")
     ap.add_argument("--save-predictions", help="keep our per-sample CSV here")
+    ap.add_argument("--save-npz", help="save every row's per-sample w with the masks here")
+    ap.add_argument("--max-gap", type=float, default=120.0,
+                    help="s: a gap longer than this starts a new half-yo (the bootstrap unit); the logs sample "
+                         "every 5-40 s, so a shorter one would cut a dive into correlated pieces")
     a = ap.parse_args()
     import gliderflight
 
@@ -128,7 +132,13 @@ def main():
     noskill = np.where(pitch > 0, np.nanmean(w_meas[fit & (pitch > 0)]), np.nanmean(w_meas[fit & (pitch <= 0)]))
     rows.append(("no-skill: mean dive/climb rate of the fit part", noskill, 0.0))
 
-    lab = half_yos(val, pitch, t)
+    if a.save_npz:
+        arrays = dict(time_s=t, depth_m=d["depth_m"], pitch_rad=pitch, w_meas=w_meas, fit=fit, validation=val,
+                      names=np.array([r[0] for r in rows]))
+        for k, (_, wm, _) in enumerate(rows):
+            arrays[f"w_{k}"] = np.asarray(wm)
+        np.savez(a.save_npz, **arrays)
+    lab = half_yos(val, pitch, t, max_gap_s=a.max_gap)
     n_units = lab.max() + 1
     dives = np.array([u for u in range(n_units) if pitch[lab == u][0] < 0])
     climbs = np.array([u for u in range(n_units) if pitch[lab == u][0] >= 0])
