@@ -44,7 +44,7 @@ LOGS = {
     "sea035": dict(
         file="seaexplorer_sea035_m10_2019-06.csv",
         # depth_m only (no pressure), pitch_rad, ballast_cc (> 0 buoyant); no CTD in the .sub files:
-        # a constant density. Mass: ALSEAMAR's 59 kg in air (not in the files; only rho V_g - m is
+        # a constant density. Mass: 59 kg, an assumption (not in the files; only rho V_g - m is
         # seen by w, the mass sets the inertia). Afloat it reads 1-1.5 m (nav_state 116): surface
         # below 2 m. Its surfacing manoeuvre (nav_state 115: +500 cc, pitched 55 deg nose down while
         # rising, above 10 m) is no glide: fitted and scored deeper than 10 m.
