@@ -8,6 +8,8 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kSettleTime = 60.0;  // s after a turn before the trims learn
+// Fixes further apart than this do not count as GPS time between them (the fix was lost).
+constexpr std::int64_t kMaxFixGapUs = 5000000;
 
 double seconds(std::int64_t us) { return static_cast<double>(us) * 1e-6; }
 
@@ -59,6 +61,9 @@ void Autopilot::reset_flight() {
   speed_n_ = 0;
   surface_arrival_utime_ = -1;
   gps_fix_seen_ = false;
+  first_dive_wait_ = false;
+  gps_time_ = 0.0;
+  last_fix_utime_ = -1;
   pitch_dive_.reset();
   pitch_climb_.reset();
   heading_.reset();
@@ -83,6 +88,32 @@ void Autopilot::start(std::int64_t utime) {
   start_utime_ = utime;
   leg_start_utime_ = utime;
   counters_.pump_volume_moved = counters_.moving_mass_travel = counters_.rudder_travel = 0.0;
+}
+
+void Autopilot::begin(const ControllerInput& in) {
+  if (mission_.surfacing.first_dive_gps_time <= 0.0) {
+    enter_descend(in);
+    return;
+  }
+  enter_surface();
+  first_dive_wait_ = true;
+}
+
+void Autopilot::first_dive_wait(const ControllerInput& in) {
+  if (in.status.gps_fix) {
+    if (last_fix_utime_ >= 0 && in.utime > last_fix_utime_ && in.utime - last_fix_utime_ <= kMaxFixGapUs)
+      gps_time_ += seconds(in.utime - last_fix_utime_);
+    last_fix_utime_ = in.utime;
+  }
+  const Surfacing& s = mission_.surfacing;
+  // Without a fix the vehicle still goes, after the fix timeout on top of the GPS time (as a
+  // surfacing gives up waiting for its fix).
+  const bool enough = gps_time_ >= s.first_dive_gps_time ||
+                      seconds(in.utime - surface_arrival_utime_) >= s.gps_fix_timeout + s.first_dive_gps_time;
+  if (enough && ready_to_dive(in)) {
+    first_dive_wait_ = false;
+    enter_descend(in);
+  }
 }
 
 double Autopilot::ballast_for(const GlideSetpoint& g, double density) const {
@@ -339,7 +370,7 @@ ControllerOutput Autopilot::step(const ControllerInput& in) {
     // An autostart waits for readiness; an operator's start while not ready is not taken (the
     // vehicle stays at the surface, where the operator sees why in GLIDER_HEALTH).
     start(in.utime);
-    enter_descend(in);
+    begin(in);
   }
 
   const model::VehicleParams& p = vehicle_;
@@ -366,7 +397,10 @@ ControllerOutput Autopilot::step(const ControllerInput& in) {
       if (mode_ == MissionMode::kSurface) {
         const bool at_surface = in.nav.position_ned.z() < mission_.surfacing.depth;
         if (at_surface && surface_arrival_utime_ < 0) surface_arrival_utime_ = in.utime;
-        if (surface_arrival_utime_ >= 0) {
+        if (surface_arrival_utime_ >= 0 && first_dive_wait_) {
+          st.at_surface = true;
+          first_dive_wait(in);
+        } else if (surface_arrival_utime_ >= 0) {
           st.at_surface = true;
           gps_fix_seen_ = gps_fix_seen_ || in.status.gps_fix;
           const double there = seconds(in.utime - surface_arrival_utime_);
@@ -381,6 +415,7 @@ ControllerOutput Autopilot::step(const ControllerInput& in) {
   st.yo = yos_;
   st.waypoint = waypoint_;
   st.elapsed = started_once_ ? seconds(in.utime - start_utime_) : 0.0;
+  st.first_dive_wait = first_dive_wait_ && mode_ == MissionMode::kSurface;
   st.pump_volume_moved = counters_.pump_volume_moved;
   st.moving_mass_travel = counters_.moving_mass_travel;
   st.rudder_travel = counters_.rudder_travel;

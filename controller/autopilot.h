@@ -23,6 +23,10 @@ class Autopilot {
 
  private:
   void start(std::int64_t utime);
+  // The first dive, or the GPS wait before it (surfacing.first_dive_gps_time).
+  void begin(const ControllerInput& in);
+  // kSurface before the first dive: counts the time with GPS; dives once it is long enough.
+  void first_dive_wait(const ControllerInput& in);
   void reset_flight();
   // Whether the vehicle may leave the surface: the sensors and actuators the flight and the
   // supervisor need are there, and the estimate is valid and healthy.
@@ -56,6 +60,9 @@ class Autopilot {
   std::int64_t phase_start_utime_ = 0;
   std::int64_t surface_arrival_utime_ = -1;
   bool gps_fix_seen_ = false;
+  bool first_dive_wait_ = false;      // kSurface is the wait before the first dive
+  double gps_time_ = 0.0;             // s of GPS fixes counted in that wait
+  std::int64_t last_fix_utime_ = -1;  // the newest fix of that wait
   int leg_ = 0;
   int yo_in_leg_ = 0;
   int yos_ = 0;

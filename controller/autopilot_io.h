@@ -92,7 +92,7 @@ enum class MissionMode : std::int32_t {
   kIdle = 0,      // waiting for a start command (actuators at surface trim)
   kDescend = 1,
   kClimb = 2,
-  kSurface = 3,   // at the surface: GPS fix wait, surface interval
+  kSurface = 3,   // at the surface: GPS fix wait, surface interval (and the wait before the first dive)
   kComplete = 4,
   kAbort = 5,     // supervisor abort: latched until surfaced and cleared
 };
@@ -112,6 +112,9 @@ struct MissionStatus {
   bool at_surface = false;           // kSurface: shallower than the mission's surfacing depth
   std::int32_t waypoint = 0;         // index of the waypoint flown to (waypoint legs)
   double elapsed = 0.0;              // s since the mission started
+  // At the surface before the first dive, waiting for surfacing.first_dive_gps_time of GPS: the
+  // vehicle floats at rest in surface trim (the runtime tells the estimator: it learns the drift).
+  bool first_dive_wait = false;
 };
 
 // Supervisor conditions, each with its own persistence and action (docs/controller.md).

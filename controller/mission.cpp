@@ -302,6 +302,7 @@ Mission parse_mission_yaml(const std::string& text, const std::string& file, con
     m.surfacing.depth = s.optional_in("depth", 1.0, 0.2, 10.0, "m");
     m.surfacing.gps_fix_timeout = s.optional_in("gps_fix_timeout", 300.0, 0.0, 86400.0, "s");
     m.surfacing.interval = s.optional_in("interval", 60.0, 0.0, 86400.0, "s");
+    m.surfacing.first_dive_gps_time = s.optional_in("first_dive_gps_time", 0.0, 0.0, 3600.0, "s");
     s.finish();
   }
   {

@@ -71,6 +71,10 @@ struct Surfacing {
   double depth = 1.0;            // m: at the surface when shallower
   double gps_fix_timeout = 300;  // s: wait at most this long for a fix
   double interval = 60.0;        // s: at least this long at the surface
+  // s of GPS fixes at the surface before the first dive (0: dive at the start). A real glider
+  // waits there so that its estimator learns the surface drift (the current) before it goes under
+  // blind; without it the first dive's dead reckoning carries the whole current error.
+  double first_dive_gps_time = 0.0;
 };
 
 // Every limit is required in the file (a missing one is refused); persistences have defaults.

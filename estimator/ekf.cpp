@@ -53,6 +53,8 @@ void Ekf::reset() {
   last_motion_utime_ = 0;
   act_utime_ = 0;
   have_act_ = false;
+  resting_ = false;
+  rest_from_ = rest_to_ = -1;
   have_imu_ = have_mag_ = have_pressure_ = have_gps_ = false;
   est_ = Estimate{};
   est_.n_states = kN;
@@ -85,6 +87,13 @@ void Ekf::check_frozen(Monitor& m, const Eigen::Vector3d& v) {
 }
 
 void Ekf::ingest(const EstimatorInput& in) {
+  if (in.floating_at_rest && !resting_) {
+    rest_from_ = in.utime;
+    rest_to_ = -1;
+  } else if (!in.floating_at_rest && resting_) {
+    rest_to_ = in.utime;
+  }
+  resting_ = in.floating_at_rest;
   const ActuatorMeasurement& am = in.actuators;
   if (am.valid && (!have_act_ || am.utime != act_utime_)) {
     ActuatorSnapshot a;
@@ -371,6 +380,7 @@ void Ekf::fuse_pressure(const PressureEntry& e) {
 
 void Ekf::fuse_gps(const GpsEntry& e) {
   propagate_to(e.m.utime);
+  if (at_rest(e.m.utime)) fuse_rest();
   const double acc = std::max(e.m.horizontal_accuracy, cfg_.gps_min_accuracy);
   MeasJacobian<2> H = MeasJacobian<2>::Zero();
   H(0, kIdxP) = 1.0;
@@ -385,6 +395,31 @@ void Ekf::fuse_gps(const GpsEntry& e) {
     fuse<2>(EstimatorSensor::kGps, yv, Hv, Eigen::Vector2d::Constant(rv), cfg_.gps_gate,
             cfg_.gps_gate_failures_for_fault, e.m.utime);
   }
+}
+
+bool Ekf::at_rest(std::int64_t utime) const {
+  // The flag comes with the tick, the fix at its sample time: a fix inside the span, and on the
+  // surface by the filter's own depth.
+  return rest_from_ >= 0 && utime >= rest_from_ && (rest_to_ < 0 || utime < rest_to_) &&
+         x_.p.z() < cfg_.surface_depth;
+}
+
+void Ekf::fuse_rest() {
+  // Floating at rest the hull moves with the water: a zero-velocity update through the water, with
+  // each fix, so that the fix's velocity and the drift of its positions are the current. A
+  // constraint, not a sensor: no monitor; left out where it disagrees with the estimate past the
+  // GPS gate (the flag was wrong: the hull is being moved).
+  const double r = cfg_.rest_velocity_noise * cfg_.rest_velocity_noise;
+  for (int k = 0; k < 3; ++k) {
+    const ErrorVector mv = P_.col(kIdxV + k);
+    const double si = mv(kIdxV + k) + r;
+    const double yi = -x_.v(k);
+    if (!(si > 0.0) || yi * yi > cfg_.gps_gate * cfg_.gps_gate * si) continue;
+    const ErrorVector kg = mv / si;
+    x_ = inject(x_, kg * yi);
+    P_ += si * (kg * kg.transpose()) - kg * mv.transpose() - mv * kg.transpose();
+  }
+  clamp_covariance();
 }
 
 void Ekf::process_events(std::int64_t t_fusion) {

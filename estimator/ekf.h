@@ -99,6 +99,10 @@ class Ekf {
   void fuse_imu(const ImuEntry& e);
   void fuse_pressure(const PressureEntry& e);
   void fuse_gps(const GpsEntry& e);
+  // Zero through-water velocity while floating at rest (EstimatorInput::floating_at_rest).
+  void fuse_rest();
+  // A GPS fix inside a span of EstimatorInput::floating_at_rest, on the surface.
+  bool at_rest(std::int64_t utime) const;
   // Gate, test ratio, NIS, fault bookkeeping, then sequential scalar Joseph updates.
   template <int M>
   bool fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, kN>& H,
@@ -130,6 +134,10 @@ class Ekf {
   std::int64_t last_motion_utime_ = 0;  // filter time the actuators last moved
   std::int64_t act_utime_ = 0;
   bool have_act_ = false;
+  // The newest span of EstimatorInput::floating_at_rest, by tick time: [rest_from_, rest_to_]
+  // (rest_to_ = -1 while it holds).
+  bool resting_ = false;
+  std::int64_t rest_from_ = -1, rest_to_ = -1;
   // For the initialisation: newest samples seen.
   bool have_imu_ = false, have_mag_ = false, have_pressure_ = false, have_gps_ = false;
   ImuMeasurement first_imu_;

@@ -63,6 +63,10 @@ struct EstimatorInput {
   bool gps_new = false;
   GpsMeasurement gps;
   ActuatorMeasurement actuators;
+  // The vehicle floats at rest in the water, held in surface trim (the autopilot's GPS wait before
+  // its first dive, MissionStatus::first_dive_wait): its velocity through the water is zero, so a
+  // GPS fix's velocity is the current. Fused as a zero-velocity update with each fix of that time.
+  bool floating_at_rest = false;
 };
 
 constexpr int kMaxStates = 32;

@@ -45,6 +45,7 @@ void EstimatorConfig::validate() const {
   positive(heading_noise, "heading_noise");
   positive(depth_noise, "depth_noise");
   positive(gps_velocity_noise, "gps_velocity_noise");
+  positive(rest_velocity_noise, "rest_velocity_noise");
   positive(gps_min_accuracy, "gps_min_accuracy");
   for (auto [v, n] : {std::pair{accel_gate, "accel_gate"}, {mag_gate, "mag_gate"}, {depth_gate, "depth_gate"},
                       {gps_gate, "gps_gate"}})
@@ -201,6 +202,7 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"heading_noise", {&c.heading_noise, 1e-6, 1.0}},
       {"depth_noise", {&c.depth_noise, 1e-6, 10.0}},
       {"gps_velocity_noise", {&c.gps_velocity_noise, 1e-6, 10.0}},
+      {"rest_velocity_noise", {&c.rest_velocity_noise, 1e-4, 1.0}},
       {"gps_min_accuracy", {&c.gps_min_accuracy, 1e-3, 1000.0}},
       {"accel_gate", {&c.accel_gate, 1.0, 100.0}},
       {"mag_gate", {&c.mag_gate, 1.0, 100.0}},

@@ -55,6 +55,9 @@ struct EstimatorConfig {
   double heading_noise = 0.035;     // rad per sample (2 deg: residual iron, tilt compensation)
   double depth_noise = 0.01;        // m per sample (MS5837-30BA 0.2 mbar RMS = 2 mm, + waves)
   double gps_velocity_noise = 0.1;  // m/s per fix
+  // Through-water velocity while floating at rest (EstimatorInput::floating_at_rest), per axis,
+  // one update per GPS fix: what the hull's own motion in small waves leaves of "at rest".
+  double rest_velocity_noise = 0.01;  // m/s
   double gps_min_accuracy = 1.0;    // m: floor under the receiver's reported accuracy
 
   // --- Innovation gates (standard deviations) ---

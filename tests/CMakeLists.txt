@@ -1,8 +1,9 @@
 # tests/ mirrors the layers: tests/<layer>/*_test.cpp, one GoogleTest binary each.
 glider_tests(model LINKS glider_model)
 glider_tests(drivers LINKS glider_drivers)
-# Estimator tests may run the sensor emulators and drivers (scripted HIL of the sensor half).
-glider_tests(estimator LINKS glider_estimator glider_drivers)
+# Estimator tests may run the sensor emulators and drivers (scripted HIL of the sensor half), and
+# read the shipped missions' surfacing settings (controller's parser).
+glider_tests(estimator LINKS glider_estimator glider_drivers glider_controller)
 glider_tests(controller LINKS glider_controller)
 glider_tests(firmware LINKS glider_firmware)
 glider_tests(tools LINKS glider_model glider_msgs)

@@ -23,6 +23,8 @@ const CoreOutputs& TickCore::step(const CoreInputs& in) noexcept {
   ekf_in_.actuators.delta_r = in.actuator_position[kRudder];
   ekf_in_.actuators.valid = in.actuator_valid[kMovingMass] && in.actuator_valid[kBallastPump] &&
                             in.actuator_valid[kRudder];
+  // The autopilot's GPS wait before the first dive (its last tick): the hull floats at rest.
+  ekf_in_.floating_at_rest = out_.control.mission.first_dive_wait;
   ekf_.step(ekf_in_);
   const estimator::Estimate& est = ekf_.estimate();
   const estimator::EstimatorHealth& health = ekf_.health();

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "controller/mission.h"
 #include "model/vehicle_params.h"
 #include "tests/estimator/emulated_sensors.h"
 #include "tests/estimator/sim_runner.h"
@@ -29,6 +30,7 @@ int long_seeds() { return std::getenv("GLIDER_LONG_SEEDS") ? std::atoi(std::gete
 
 struct Summary {
   double att_max = 0, dep_max = 0, cur_max = 0, worst_pct = 0, dr_ratio_min = 1e9, nees_sum = 0;
+  double first_pct_max = 0, first_pct_sum = 0, first_ratio_min = 1e9;
   int nees_n = 0, runs = 0;
   Eigen::Matrix<double, kN, 1> nees_state = Eigen::Matrix<double, kN, 1>::Zero();
 };
@@ -37,6 +39,12 @@ void accumulate(Summary& s, const RunMetrics& m) {
   s.att_max = std::max(s.att_max, m.attitude_rms);
   s.dep_max = std::max(s.dep_max, m.depth_rms);
   s.cur_max = std::max(s.cur_max, m.current_error_after_two);
+  if (!m.surfacings.empty()) {
+    const Surfacing& su = m.surfacings[0];
+    s.first_pct_max = std::max(s.first_pct_max, 100.0 * su.ekf_error / su.distance);
+    s.first_pct_sum += 100.0 * su.ekf_error / su.distance;
+    s.first_ratio_min = std::min(s.first_ratio_min, su.dr_error / std::max(su.ekf_error, 1e-9));
+  }
   for (std::size_t i = 1; i < m.surfacings.size(); ++i) {
     const Surfacing& su = m.surfacings[i];
     s.worst_pct = std::max(s.worst_pct, 100.0 * su.ekf_error / su.distance);
@@ -52,9 +60,22 @@ void accumulate(Summary& s, const RunMetrics& m) {
 // (FlightConfig::carry_current; docs/estimator.md "Known limits").
 bool carry_current() { return std::getenv("GLIDER_CARRY_CURRENT") != nullptr && std::string(std::getenv("GLIDER_CARRY_CURRENT")) == "1"; }
 
-void run_vehicle(const std::string& vehicle, FlightConfig fc, int seeds, bool print_each, bool expect_no_faults) {
+// The surfacing settings of the vehicle's shipped mission (tools/missions/), as the runtime flies
+// them: the GPS wait before the first dive. GLIDER_FIRST_DIVE_GPS_TIME=s overrides it (0: the old
+// 60 s float without the rest information).
+void mission_surfacing(const std::string& mission, const model::VehicleParams& p, FlightConfig& fc) {
+  const controller::Mission m =
+      controller::load_mission_file(std::string(GLIDER_SOURCE_DIR) + "/tools/missions/" + mission + ".yaml", p);
+  fc.first_dive_gps_time = m.surfacing.first_dive_gps_time;
+  fc.gps_fix_timeout = m.surfacing.gps_fix_timeout;
+  if (const char* e = std::getenv("GLIDER_FIRST_DIVE_GPS_TIME")) fc.first_dive_gps_time = std::atof(e);
+}
+
+void run_vehicle(const std::string& vehicle, const std::string& mission, FlightConfig fc, int seeds, bool print_each,
+                 bool expect_no_faults) {
   fc.carry_current = carry_current();
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path(vehicle));
+  mission_surfacing(mission, p, fc);
   Summary s;
   // GLIDER_FIRST_SEED: the first seed flown (1).
   const int first = std::getenv("GLIDER_FIRST_SEED") ? std::atoi(std::getenv("GLIDER_FIRST_SEED")) : 1;
@@ -89,6 +110,9 @@ void run_vehicle(const std::string& vehicle, FlightConfig fc, int seeds, bool pr
               "DR/EKF at least %.1f, NEES mean %.2f (18 dof; 99 %% interval for %d runs %.2f..%.2f; %d samples)\n",
               vehicle.c_str(), s.runs, fc.yos, fc.bottom, s.att_max / kDeg, s.dep_max, s.cur_max, s.worst_pct,
               s.dr_ratio_min, nees_mean, s.runs, lo, hi, s.nees_n);
+  std::printf("  first surfacing (GPS wait before the first dive %.0f s): worst %.2f %%, mean %.2f %% of the distance "
+              "run, DR/EKF at least %.1f\n",
+              fc.first_dive_gps_time, s.first_pct_max, s.first_pct_sum / std::max(s.runs, 1), s.first_ratio_min);
   std::printf("  per-state e^2/P (mean 1 when consistent): p %.2f %.2f %.2f | th %.2f %.2f %.2f | v %.2f %.2f %.2f | "
               "bg %.2f %.2f %.2f | ba %.2f %.2f %.2f | c %.2f %.2f | mb %.2f\n",
               s.nees_state(0) / s.nees_n, s.nees_state(1) / s.nees_n, s.nees_state(2) / s.nees_n,
@@ -114,7 +138,7 @@ TEST(EkfHil, UppgliderThroughTheSensorEmulators) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("uppglider", fc, long_run() ? long_seeds() : short_seeds(), true, true);
+  run_vehicle("uppglider", "survey_100m", fc, long_run() ? long_seeds() : short_seeds(), true, true);
 }
 
 TEST(EkfHil, RogueThroughTheSameConfigPath) {
@@ -124,7 +148,7 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("rogue", fc, long_run() ? long_seeds() : short_seeds(), true, false);
+  run_vehicle("rogue", "rogue_survey", fc, long_run() ? long_seeds() : short_seeds(), true, false);
 }
 
 }  // namespace

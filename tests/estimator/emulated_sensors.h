@@ -88,7 +88,9 @@ class EmulatedSensors {
       in.gps_new = true;
       in.gps = gps_pending_.front();
       gps_pending_.pop_front();
+      f.gps_fix(f.time());
     }
+    in.floating_at_rest = f.first_dive_wait();
     in.actuators = {in.utime, st.r_p.x(), st.m_b, st.delta_r, true};
     ++tick_;
     return true;

@@ -30,7 +30,13 @@ struct FlightConfig {
   double m0 = 0.3;                   // kg, |net buoyancy| in dive and climb
   double xi = 25.0 * kDeg;           // glide path angle magnitude
   double bottom = 30.0;              // m, dive -> climb
-  double surface_time = 60.0;        // s at the surface between dives
+  double surface_time = 60.0;        // s at the surface between dives (and before the first, unless:)
+  // The mission's surfacing.first_dive_gps_time (controller/mission.h): before the first dive the
+  // vehicle floats until it has had this long of GPS fixes, as the autopilot counts them (0: it
+  // waits surface_time), or gps_fix_timeout on top without fixes. The filter is told it floats at
+  // rest (EstimatorInput::floating_at_rest) during that wait.
+  double first_dive_gps_time = 0.0;
+  double gps_fix_timeout = 300.0;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
   double psi0 = 20.0 * kDeg;         // initial heading
@@ -92,7 +98,9 @@ class SawtoothFlight {
     phase_time_ += cfg_.plant_dt;
     switch (phase_) {
       case Phase::kSurface:
-        if (phase_time_ >= cfg_.surface_time) {
+        if (first_dive_wait() ? gps_time_ >= cfg_.first_dive_gps_time ||
+                                    phase_time_ >= cfg_.gps_fix_timeout + cfg_.first_dive_gps_time
+                              : phase_time_ >= cfg_.surface_time) {
           if (yo_ >= cfg_.yos) {
             phase_ = Phase::kDone;
             return false;
@@ -115,6 +123,15 @@ class SawtoothFlight {
     plant_.step(cfg_.plant_dt, commands());
     return true;
   }
+  // A GPS fix reached the vehicle at time t (s): counted as the autopilot counts them
+  // (controller/autopilot.cpp: fix-to-fix intervals up to 5 s).
+  void gps_fix(double t) {
+    if (!first_dive_wait()) return;
+    if (last_fix_ >= 0.0 && t - last_fix_ <= 5.0) gps_time_ += t - last_fix_;
+    last_fix_ = t;
+  }
+  // At the surface before the first dive, in the mission's GPS wait.
+  bool first_dive_wait() const { return phase_ == Phase::kSurface && yo_ == 0 && cfg_.first_dive_gps_time > 0.0; }
   // Truth over ground: the plant's still-water position carried by the current.
   Eigen::Vector3d position() const {
     return cfg_.carry_current ? Eigen::Vector3d(plant_.state().position + cfg_.current * plant_.time())
@@ -157,6 +174,7 @@ class SawtoothFlight {
   Phase phase_ = Phase::kSurface;
   double phase_time_ = 0.0;
   int yo_ = 0;
+  double gps_time_ = 0.0, last_fix_ = -1.0;  // the first-dive GPS wait
   Eigen::Vector2d dive_start_ = Eigen::Vector2d::Zero();
 };
 
@@ -253,7 +271,9 @@ class ScriptedSensors {
       in.gps_new = true;
       in.gps = gps_pending_.front();
       gps_pending_.pop_front();
+      f.gps_fix(f.time());
     }
+    in.floating_at_rest = f.first_dive_wait();
     in.actuators.utime = in.utime;
     in.actuators.r_p1 = s.r_p.x();
     in.actuators.m_b = s.m_b;

@@ -4,7 +4,7 @@
 # ROGUE has no rudder effect (K_N_delta = 0): no heading is commanded. Format: docs/controller.md.
 name: rogue_survey
 autostart: false
-surfacing: {depth: 0.5, gps_fix_timeout: 60, interval: 30}
+surfacing: {depth: 0.5, gps_fix_timeout: 60, interval: 30, first_dive_gps_time: 300}
 abort:
   max_depth: 10
   max_dive_time: 2400

@@ -3,7 +3,7 @@
 # one surfacing. Format: docs/controller.md.
 name: survey_100m
 autostart: false
-surfacing: {depth: 1.0, gps_fix_timeout: 300, interval: 60}
+surfacing: {depth: 1.0, gps_fix_timeout: 300, interval: 60, first_dive_gps_time: 300}
 abort:
   max_depth: 100            # m: the vehicle's rating
   max_dive_time: 14000      # s: the whole survey is one dive (~11,500 s)
