@@ -1,7 +1,8 @@
 # A 10-yo survey for ROGUE (Leonard & Graver's laboratory glider; its vehicle file rates it to
 # ballast.max_depth = 10 m, a tank). Bands 2-8 m at Leonard & Graver's 35 deg glide with their
 # |m0| = 0.36 kg... reduced to 0.2 kg so that the pump (0.02 kg/s) turns it within the band.
-# ROGUE has no rudder effect (K_N_delta = 0): no heading is commanded. Format: docs/controller.md.
+# ROGUE has no rudder effect (K_N_delta = 0): no heading is commanded. 300 s of GPS fixes at the
+# surface before the first dive (the estimator learns the drift there). Format: docs/controller.md.
 name: rogue_survey
 autostart: false
 surfacing: {depth: 0.5, gps_fix_timeout: 60, interval: 30, first_dive_gps_time: 300}

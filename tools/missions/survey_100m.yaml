@@ -1,6 +1,7 @@
 # A 10-yo survey to 100 m for the UPPGlider (rated 100 m: Table 1's operating depth), heading east.
 # Bands 5-95 m at a 25 deg glide with 0.2 kg of net buoyancy (0.41 m/s, 0.17 m/s vertical), then
-# one surfacing. Format: docs/controller.md.
+# one surfacing. Before the first dive it floats for 300 s of GPS fixes (the estimator learns the
+# surface drift there: docs/controller.md, the GPS wait). Format: docs/controller.md.
 name: survey_100m
 autostart: false
 surfacing: {depth: 1.0, gps_fix_timeout: 300, interval: 60, first_dive_gps_time: 300}
