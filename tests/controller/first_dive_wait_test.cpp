@@ -2,6 +2,7 @@
 // surface trim until it has had that long of GPS fixes, says so in MissionStatus::first_dive_wait
 // (the runtime tells the estimator, which learns the surface drift there), and then dives; a lost
 // fix pauses the count; without any fix it goes after the fix timeout on top. Out of range refused.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -93,6 +94,8 @@ TEST(FirstDiveWait, OutOfRangeRefused) {
   }
   const std::string key = "first_dive_gps_time: 300";
   ASSERT_NE(text.find(key), std::string::npos);
+  const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find(key)), '\n');
+  const std::string where = "m.yaml:" + std::to_string(line) + ": surfacing.first_dive_gps_time:";
   for (const char* bad : {"first_dive_gps_time: -1", "first_dive_gps_time: 3601", "first_dive_gps_time: soon"}) {
     std::string t = text;
     t.replace(t.find(key), key.size(), bad);
@@ -100,7 +103,7 @@ TEST(FirstDiveWait, OutOfRangeRefused) {
       parse_mission_yaml(t, "m.yaml", p);
       ADD_FAILURE() << bad << " was taken";
     } catch (const MissionError& e) {
-      EXPECT_NE(std::string(e.what()).find("m.yaml:6: surfacing.first_dive_gps_time:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
     }
   }
 }
