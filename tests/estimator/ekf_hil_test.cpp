@@ -74,12 +74,21 @@ void mission_surfacing(const std::string& mission, const model::VehicleParams& p
 void run_vehicle(const std::string& vehicle, const std::string& mission, FlightConfig fc, int seeds, bool print_each,
                  bool expect_no_faults) {
   fc.carry_current = carry_current();
+  // GLIDER_CURRENT_WALK=1: the water carried (as GLIDER_CARRY_CURRENT) and its current walking as
+  // the filter's current_random_walk says (a NEES study knob: the simulated current is otherwise
+  // constant, which the filter's walk, meant for tidal currents, never sees).
+  const bool walk = std::getenv("GLIDER_CURRENT_WALK") != nullptr && std::string(std::getenv("GLIDER_CURRENT_WALK")) == "1";
+  if (walk) {
+    fc.carry_current = true;
+    fc.current_walk = filter_config().current_random_walk;
+  }
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path(vehicle));
   mission_surfacing(mission, p, fc);
   Summary s;
   // GLIDER_FIRST_SEED: the first seed flown (1).
   const int first = std::getenv("GLIDER_FIRST_SEED") ? std::atoi(std::getenv("GLIDER_FIRST_SEED")) : 1;
   for (int seed = first; seed < first + seeds; ++seed) {
+    fc.walk_seed = static_cast<std::uint64_t>(seed) + 7000;
     SawtoothFlight f(p, fc);
     EmulatedSensors sensors(static_cast<std::uint64_t>(seed));
     Ekf ekf(p, filter_config());

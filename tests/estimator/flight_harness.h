@@ -47,6 +47,10 @@ struct FlightConfig {
   // true: the plant flies in still water and the harness carries the water (exact for a uniform,
   // steady current); false: model::Plant's own current (see env()).
   bool carry_current = false;
+  // With carry_current: the carried water's horizontal current also walks, as the filter's
+  // current_random_walk models it (m/s/sqrt(s); 0: constant), seeded by walk_seed.
+  double current_walk = 0.0;
+  std::uint64_t walk_seed = 0;
 };
 
 enum class Phase { kSurface, kDive, kClimb, kDone };
@@ -54,7 +58,7 @@ enum class Phase { kSurface, kDive, kClimb, kDone };
 class SawtoothFlight {
  public:
   SawtoothFlight(const model::VehicleParams& p, const FlightConfig& c)
-      : cfg_(c), plant_(p, env(c), settings(c)) {
+      : cfg_(c), plant_(p, env(c), settings(c)), walk_rng_(c.walk_seed) {
     model::SteadyGlideOptions o;
     o.density = c.density;
     o.gravity = c.gravity;
@@ -121,6 +125,11 @@ class SawtoothFlight {
       case Phase::kDone: return false;
     }
     plant_.step(cfg_.plant_dt, commands());
+    if (cfg_.carry_current && cfg_.current_walk > 0.0) {
+      carried_ += current_ne() * cfg_.plant_dt;
+      const double sq = cfg_.current_walk * std::sqrt(cfg_.plant_dt);
+      walk_ += sq * Eigen::Vector2d(walk_normal_(walk_rng_), walk_normal_(walk_rng_));
+    }
     return true;
   }
   // A GPS fix reached the vehicle at time t (s): counted as the autopilot counts them
@@ -134,14 +143,16 @@ class SawtoothFlight {
   bool first_dive_wait() const { return phase_ == Phase::kSurface && yo_ == 0 && cfg_.first_dive_gps_time > 0.0; }
   // Truth over ground: the plant's still-water position carried by the current.
   Eigen::Vector3d position() const {
+    if (cfg_.carry_current && cfg_.current_walk > 0.0)
+      return plant_.state().position + Eigen::Vector3d(carried_.x(), carried_.y(), 0.0);
     return cfg_.carry_current ? Eigen::Vector3d(plant_.state().position + cfg_.current * plant_.time())
                               : plant_.state().position;
   }
   Eigen::Vector2d ground_velocity_ne() const {
     const model::State& s = plant_.state();
-    return (s.attitude * s.v).head<2>() + (cfg_.carry_current ? Eigen::Vector2d(cfg_.current.head<2>()) : Eigen::Vector2d::Zero());
+    return (s.attitude * s.v).head<2>() + (cfg_.carry_current ? current_ne() : Eigen::Vector2d::Zero());
   }
-  Eigen::Vector2d current_ne() const { return cfg_.current.head<2>(); }
+  Eigen::Vector2d current_ne() const { return Eigen::Vector2d(cfg_.current.head<2>()) + walk_; }
   // The GPS antenna is out of the water.
   bool antenna_out() const { return plant_.state().position.z() < 0.25; }
   Phase phase() const { return phase_; }
@@ -175,6 +186,10 @@ class SawtoothFlight {
   double phase_time_ = 0.0;
   int yo_ = 0;
   double gps_time_ = 0.0, last_fix_ = -1.0;  // the first-dive GPS wait
+  // The carried water's walk (FlightConfig::current_walk) and the displacement it carried.
+  std::mt19937_64 walk_rng_;
+  std::normal_distribution<double> walk_normal_;
+  Eigen::Vector2d walk_ = Eigen::Vector2d::Zero(), carried_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d dive_start_ = Eigen::Vector2d::Zero();
 };
 
