@@ -71,8 +71,9 @@ void mission_surfacing(const std::string& mission, const model::VehicleParams& p
   if (const char* e = std::getenv("GLIDER_FIRST_DIVE_GPS_TIME")) fc.first_dive_gps_time = std::atof(e);
 }
 
+// first_bound: the first surfacing's error bound in % of the distance run (< 0: not asserted).
 void run_vehicle(const std::string& vehicle, const std::string& mission, FlightConfig fc, int seeds, bool print_each,
-                 bool expect_no_faults) {
+                 bool expect_no_faults, double first_bound) {
   fc.carry_current = carry_current();
   // GLIDER_CURRENT_WALK=1: the water carried (as GLIDER_CARRY_CURRENT) and its current walking as
   // the filter's current_random_walk says (a NEES study knob: the simulated current is otherwise
@@ -135,6 +136,7 @@ void run_vehicle(const std::string& vehicle, const std::string& mission, FlightC
   EXPECT_LT(s.cur_max, 0.02);
   EXPECT_LT(s.worst_pct, 3.0);
   EXPECT_GT(s.dr_ratio_min, 2.0);
+  if (first_bound > 0.0 && fc.first_dive_gps_time > 0.0) EXPECT_LT(s.first_pct_max, first_bound);
   if (long_run()) {
     EXPECT_GT(nees_mean, lo) << "pessimistic";
     EXPECT_LT(nees_mean, hi) << "optimistic";
@@ -147,7 +149,8 @@ TEST(EkfHil, UppgliderThroughTheSensorEmulators) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("uppglider", "survey_100m", fc, long_run() ? long_seeds() : short_seeds(), true, true);
+  // The 2 % at every surfacing, the first included (after survey_100m's GPS wait).
+  run_vehicle("uppglider", "survey_100m", fc, long_run() ? long_seeds() : short_seeds(), true, true, 2.0);
 }
 
 TEST(EkfHil, RogueThroughTheSameConfigPath) {
@@ -157,7 +160,8 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
     fc.yos = 10;
     fc.bottom = 100.0;
   }
-  run_vehicle("rogue", "rogue_survey", fc, long_run() ? long_seeds() : short_seeds(), true, false);
+  // (ROGUE's first surfacing misses 2 % in some seeds even after the wait: docs/estimator.md.)
+  run_vehicle("rogue", "rogue_survey", fc, long_run() ? long_seeds() : short_seeds(), true, false, -1.0);
 }
 
 }  // namespace
