@@ -28,21 +28,21 @@ struct EstimatorConfig {
   double gyro_noise_density = 5.0e-4;       // rad/s/sqrt(Hz): ARW (DS-000189 0.015 dps/rtHz, x2)
   double gyro_bias_random_walk = 2.0e-5;    // rad/s^2/sqrt(Hz)
   double accel_bias_random_walk = 1.0e-4;   // m/s^3/sqrt(Hz)
-  double velocity_process_noise = 2.0e-3;   // m/s^2/sqrt(Hz): what the glider model leaves out
+  double velocity_process_noise = 5.0e-4;   // m/s^2/sqrt(Hz): what the glider model leaves out
   // While the actuators hold still (and for maneuver_hold after they last moved) the model misses
   // less: no moving-mass acceleration (the filter takes it as zero), no pump transient.
-  double steady_velocity_process_noise = 2.0e-3;  // m/s^2/sqrt(Hz)
+  double steady_velocity_process_noise = 5.0e-4;  // m/s^2/sqrt(Hz)
   double maneuver_hold = 30.0;                     // s
   // At the surface (estimated depth < surface_depth) the model's forces hang on the submerged
   // fraction of the hull, which a few mm of depth error change by newtons, and the model there is
   // a simplification (heave-damping stand-in, added mass kept at its submerged value): more
   // velocity noise there (docs/estimator.md).
-  double surface_velocity_process_noise = 0.003;  // m/s^2/sqrt(Hz)
+  double surface_velocity_process_noise = 1.0e-3;  // m/s^2/sqrt(Hz)
   double surface_depth = 0.5;                     // m
   // Outside the flow angles where the model's eq. 21-22 fits hold (|alpha| above stall_alpha, e.g.
   // a ROGUE sinking nose-down before it starts to glide) the model cannot say when the flow
   // attaches: more velocity noise there too.
-  double stall_velocity_process_noise = 0.01;     // m/s^2/sqrt(Hz)
+  double stall_velocity_process_noise = 2.0e-3;    // m/s^2/sqrt(Hz)
   double stall_alpha = 0.4363323129985824;        // rad (25 deg, model::SteadyGlideOptions::alpha_max)
   double position_process_noise = 1.0e-3;   // m/sqrt(s)
   double current_random_walk = 2.0e-4;      // m/s/sqrt(s)

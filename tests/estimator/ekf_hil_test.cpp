@@ -136,7 +136,9 @@ void run_vehicle(const std::string& vehicle, const std::string& mission, FlightC
   EXPECT_LT(s.cur_max, 0.02);
   EXPECT_LT(s.worst_pct, 3.0);
   EXPECT_GT(s.dr_ratio_min, 2.0);
-  if (first_bound > 0.0 && fc.first_dive_gps_time > 0.0) EXPECT_LT(s.first_pct_max, first_bound);
+  if (first_bound > 0.0 && fc.first_dive_gps_time > 0.0) {
+    EXPECT_LT(s.first_pct_max, first_bound);
+  }
   if (long_run()) {
     EXPECT_GT(nees_mean, lo) << "pessimistic";
     EXPECT_LT(nees_mean, hi) << "optimistic";
