@@ -148,6 +148,11 @@ inline void print_metrics(const char* name, const RunMetrics& m) {
               name, m.sim_time, m.attitude_rms / kDeg, m.depth_rms, m.current_error, m.current_error_after_two,
               m.nees_samples ? m.nees_sum / m.nees_samples : 0.0, m.nees_samples, m.fault_bits_seen,
               m.always_healthy_after_init);
+  if (m.nees_samples > 0) {
+    std::printf("  per-state e^2/P:");
+    for (int i = 0; i < kN; ++i) std::printf(" %.3f", m.nees_state(i) / m.nees_samples);
+    std::printf("\n");
+  }
   for (const Surfacing& s : m.surfacings)
     std::printf("  surfacing at %.0f s: run %.1f m, EKF %.2f m (%.2f %%), DR %.2f m (%.2f %%), ratio DR/EKF %.1f\n",
                 s.time, s.distance, s.ekf_error, 100.0 * s.ekf_error / s.distance, s.dr_error,
