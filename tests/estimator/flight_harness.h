@@ -30,7 +30,13 @@ struct FlightConfig {
   double m0 = 0.3;                   // kg, |net buoyancy| in dive and climb
   double xi = 25.0 * kDeg;           // glide path angle magnitude
   double bottom = 30.0;              // m, dive -> climb
-  double surface_time = 60.0;        // s at the surface between dives
+  double surface_time = 60.0;        // s at the surface between dives (and before the first, unless:)
+  // The mission's surfacing.first_dive_gps_time (controller/mission.h): before the first dive the
+  // vehicle floats until it has had this long of GPS fixes, as the autopilot counts them (0: it
+  // waits surface_time), or gps_fix_timeout on top without fixes. The filter is told it floats at
+  // rest (EstimatorInput::floating_at_rest) during that wait.
+  double first_dive_gps_time = 0.0;
+  double gps_fix_timeout = 300.0;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
   double psi0 = 20.0 * kDeg;         // initial heading
@@ -41,6 +47,10 @@ struct FlightConfig {
   // true: the plant flies in still water and the harness carries the water (exact for a uniform,
   // steady current); false: model::Plant's own current (see env()).
   bool carry_current = false;
+  // With carry_current: the carried water's horizontal current also walks, as the filter's
+  // current_random_walk models it (m/s/sqrt(s); 0: constant), seeded by walk_seed.
+  double current_walk = 0.0;
+  std::uint64_t walk_seed = 0;
 };
 
 enum class Phase { kSurface, kDive, kClimb, kDone };
@@ -48,7 +58,7 @@ enum class Phase { kSurface, kDive, kClimb, kDone };
 class SawtoothFlight {
  public:
   SawtoothFlight(const model::VehicleParams& p, const FlightConfig& c)
-      : cfg_(c), plant_(p, env(c), settings(c)) {
+      : cfg_(c), plant_(p, env(c), settings(c)), walk_rng_(c.walk_seed) {
     model::SteadyGlideOptions o;
     o.density = c.density;
     o.gravity = c.gravity;
@@ -92,7 +102,9 @@ class SawtoothFlight {
     phase_time_ += cfg_.plant_dt;
     switch (phase_) {
       case Phase::kSurface:
-        if (phase_time_ >= cfg_.surface_time) {
+        if (first_dive_wait() ? gps_time_ >= cfg_.first_dive_gps_time ||
+                                    phase_time_ >= cfg_.gps_fix_timeout + cfg_.first_dive_gps_time
+                              : phase_time_ >= cfg_.surface_time) {
           if (yo_ >= cfg_.yos) {
             phase_ = Phase::kDone;
             return false;
@@ -113,18 +125,34 @@ class SawtoothFlight {
       case Phase::kDone: return false;
     }
     plant_.step(cfg_.plant_dt, commands());
+    if (cfg_.carry_current && cfg_.current_walk > 0.0) {
+      carried_ += current_ne() * cfg_.plant_dt;
+      const double sq = cfg_.current_walk * std::sqrt(cfg_.plant_dt);
+      walk_ += sq * Eigen::Vector2d(walk_normal_(walk_rng_), walk_normal_(walk_rng_));
+    }
     return true;
   }
+  // A GPS fix reached the vehicle at time t (s): counted as the autopilot counts them
+  // (controller/autopilot.cpp: fix-to-fix intervals up to 5 s).
+  void gps_fix(double t) {
+    if (!first_dive_wait()) return;
+    if (last_fix_ >= 0.0 && t - last_fix_ <= 5.0) gps_time_ += t - last_fix_;
+    last_fix_ = t;
+  }
+  // At the surface before the first dive, in the mission's GPS wait.
+  bool first_dive_wait() const { return phase_ == Phase::kSurface && yo_ == 0 && cfg_.first_dive_gps_time > 0.0; }
   // Truth over ground: the plant's still-water position carried by the current.
   Eigen::Vector3d position() const {
+    if (cfg_.carry_current && cfg_.current_walk > 0.0)
+      return plant_.state().position + Eigen::Vector3d(carried_.x(), carried_.y(), 0.0);
     return cfg_.carry_current ? Eigen::Vector3d(plant_.state().position + cfg_.current * plant_.time())
                               : plant_.state().position;
   }
   Eigen::Vector2d ground_velocity_ne() const {
     const model::State& s = plant_.state();
-    return (s.attitude * s.v).head<2>() + (cfg_.carry_current ? Eigen::Vector2d(cfg_.current.head<2>()) : Eigen::Vector2d::Zero());
+    return (s.attitude * s.v).head<2>() + (cfg_.carry_current ? current_ne() : Eigen::Vector2d::Zero());
   }
-  Eigen::Vector2d current_ne() const { return cfg_.current.head<2>(); }
+  Eigen::Vector2d current_ne() const { return Eigen::Vector2d(cfg_.current.head<2>()) + walk_; }
   // The GPS antenna is out of the water.
   bool antenna_out() const { return plant_.state().position.z() < 0.25; }
   Phase phase() const { return phase_; }
@@ -157,6 +185,11 @@ class SawtoothFlight {
   Phase phase_ = Phase::kSurface;
   double phase_time_ = 0.0;
   int yo_ = 0;
+  double gps_time_ = 0.0, last_fix_ = -1.0;  // the first-dive GPS wait
+  // The carried water's walk (FlightConfig::current_walk) and the displacement it carried.
+  std::mt19937_64 walk_rng_;
+  std::normal_distribution<double> walk_normal_;
+  Eigen::Vector2d walk_ = Eigen::Vector2d::Zero(), carried_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d dive_start_ = Eigen::Vector2d::Zero();
 };
 
@@ -253,7 +286,9 @@ class ScriptedSensors {
       in.gps_new = true;
       in.gps = gps_pending_.front();
       gps_pending_.pop_front();
+      f.gps_fix(f.time());
     }
+    in.floating_at_rest = f.first_dive_wait();
     in.actuators.utime = in.utime;
     in.actuators.r_p1 = s.r_p.x();
     in.actuators.m_b = s.m_b;
