@@ -172,6 +172,12 @@ def run_mission(spec, opts):
     row["capped"] = bool(run_seconds is not None and opts["max_sim_s"] > 0 and run_seconds >= opts["max_sim_s"] - 0.05)
     log = analyse.read_log(str(out))
     row.update(analyse.judge(spec["kind"], spec["expected"], fault_utime, log, run_seconds))
+    return finish_row(row, opts, out, hung, stderr)
+
+
+def finish_row(row, opts, out, hung, stderr):
+    """The verdict every mission shares (ran, not hung or crashed, the fault applied and in a complete
+    log), the stderr of a crash, and the logs kept as --keep says."""
     row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
                               and row["log_complete"] and row["fault_in_log"])
     row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300] if (hung or row["crashed"]) else ""
@@ -236,13 +242,7 @@ def finish_runner_kind(row, spec, opts, out, rc, hung, stdout, stderr, flood_sen
             row["surfaced"] = end[1] < analyse.SURFACED_DEPTH_M
             ok = row["final_mode"] == "complete" and row["surfaced"] and not row["abort_taken"]
             row["as_expected"] = bool(ok and not row["tripped_before_fault"])
-    row["as_expected"] = bool(row["as_expected"] and not hung and not row["crashed"] and row["fault_applied"]
-                              and row["log_complete"] and row["fault_in_log"])
-    row["stderr_tail"] = " | ".join(stderr.strip().splitlines()[-2:])[:300] if (hung or row["crashed"]) else ""
-    if opts["keep"] == "none" or (opts["keep"] == "failed" and row["as_expected"]):
-        for p in out.glob("*.lcmlog"):
-            p.unlink()
-    return row
+    return finish_row(row, opts, out, hung, stderr)
 
 
 def make_client(args):
