@@ -150,22 +150,34 @@ struct Acks {
   void on(const lcm::ReceiveBuffer*, const std::string&, const glider_msgs::command_ack_t* m) { acks.push_back(*m); }
 };
 
+// An operator on the runtime's group: its own LCM instance, the vehicle's key, the answers it hears.
+struct OperatorLink {
+  OperatorLink(const std::string& url, const std::string& dir)
+      : lcm(url), key(load_command_key(dir + "/command.key")) {
+    lcm.subscribe("GLIDER_COMMAND_ACK", &Acks::on, &answers);
+  }
+  lcm::LCM lcm;
+  CommandKey key;
+  Acks answers;
+};
+
+std::int64_t wall_now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 TEST(RuntimeHil, OperatorCommandsAreAuthenticatedOverUdpm) {
   const std::string dir = testing::temp_dir("cmd");
   const std::string url = testing::test_lcm_url(4);
   Runtime rt(testing::hil_config(dir, url), lockstep());
-  const CommandKey key = load_command_key(dir + "/command.key");
-  lcm::LCM op(url);
-  ASSERT_TRUE(op.good());
-  Acks acks;
-  op.subscribe("GLIDER_COMMAND_ACK", &Acks::on, &acks);
+  OperatorLink link(url, dir);
+  ASSERT_TRUE(link.lcm.good());
+  lcm::LCM& op = link.lcm;
+  const CommandKey& key = link.key;
+  Acks& acks = link.answers;
   rt.begin();
   for (int i = 0; i < 50 * 20; ++i) rt.lockstep_tick();
-  auto now_us = [] {
-    return std::chrono::duration_cast<std::chrono::microseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-  };
+  const auto now_us = wall_now_us;
   auto send_and_wait = [&](const glider_msgs::command_t& m, std::size_t n_before) {
     op.publish("GLIDER_COMMAND", &m);
     for (int i = 0; i < 400 && acks.acks.size() <= n_before; ++i) {
@@ -222,18 +234,14 @@ TEST(RuntimeHil, CommandFloodIsBoundedInTheLogAndTheAnswers) {
   const std::string dir = testing::temp_dir("flood");
   const std::string url = testing::test_lcm_url(5);
   Runtime rt(testing::hil_config(dir, url), lockstep());
-  const CommandKey key = load_command_key(dir + "/command.key");
-  lcm::LCM op(url);
-  ASSERT_TRUE(op.good());
-  Acks acks;
-  op.subscribe("GLIDER_COMMAND_ACK", &Acks::on, &acks);
+  OperatorLink link(url, dir);
+  ASSERT_TRUE(link.lcm.good());
+  lcm::LCM& op = link.lcm;
+  const CommandKey& key = link.key;
+  Acks& acks = link.answers;
   rt.begin();
   for (int i = 0; i < 50 * 5; ++i) rt.lockstep_tick();
-  auto now_us = [] {
-    return std::chrono::duration_cast<std::chrono::microseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-  };
+  const auto now_us = wall_now_us;
   CommandKey wrong = key;
   wrong[0] ^= 0x01;
   const auto t0 = std::chrono::steady_clock::now();
