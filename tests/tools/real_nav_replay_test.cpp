@@ -28,6 +28,12 @@ const std::string kSrc = GLIDER_SOURCE_DIR;
 const std::string kBin = GLIDER_BINARY_DIR;
 const std::string kData = kSrc + "/../shared/data/real-glider/";
 
+// The real logs live beside the repository (../shared), not in it: without them these tests skip,
+// as the other real-data tests do.
+#define SKIP_WITHOUT_REAL_LOGS()                                                              \
+  if (!std::ifstream(kData + "slocum_comet_2016-06-23_nav.csv").good())                       \
+  GTEST_SKIP() << "real glider logs not found at " << kData
+
 std::string tmp(const std::string& name) {
   return kBin + "/real_nav_" + std::to_string(::getpid()) + "_" + name;
 }
@@ -79,6 +85,7 @@ ReplayOptions comet_options() {
 }
 
 TEST(CometReplay, EveryDiveEndsAtLeastTwiceCloserThanTheSlocumsOwnDeadReckoning) {
+  SKIP_WITHOUT_REAL_LOGS();
   const RealLog& log = comet_log();
   EXPECT_NEAR(log.declination_rad, 0.068068, 1e-6);  // -m_gps_mag_var of comet
   const ReplayResult r = run_replay(log, comet_speed(), comet_options());
@@ -105,6 +112,7 @@ TEST(CometReplay, EveryDiveEndsAtLeastTwiceCloserThanTheSlocumsOwnDeadReckoning)
 }
 
 TEST(CometReplay, TheEstimateAtAFixHasNotSeenItNorAnythingAfter) {
+  SKIP_WITHOUT_REAL_LOGS();
   const ReplayResult full = run_replay(comet_log(), comet_speed(), comet_options());
   ASSERT_FALSE(full.surfacings.empty());
   for (const Surfacing& s : full.surfacings) {
@@ -118,6 +126,7 @@ TEST(CometReplay, TheEstimateAtAFixHasNotSeenItNorAnythingAfter) {
 }
 
 TEST(RealLogLoader, ReadsTheSeagliderAndSeaExplorerLogsThroughTheSameInterface) {
+  SKIP_WITHOUT_REAL_LOGS();
   const RealLog sg = load_real_log(kData + "seaglider_sg542_2016_dives304-317.csv");
   EXPECT_EQ(sg.format, LogFormat::kSeaglider);
   EXPECT_NEAR(sg.declination_rad, -25.0 * M_PI / 180.0, 1e-9);  // the file's magnetic_variation
@@ -141,6 +150,7 @@ TEST(RealLogLoader, ReadsTheSeagliderAndSeaExplorerLogsThroughTheSameInterface) 
 }
 
 TEST(RealLogLoader, BadInputNamesTheFileLineAndColumnAndTheCliExitsTwo) {
+  SKIP_WITHOUT_REAL_LOGS();
   const std::string bad = tmp("bad_nav.csv");
   {
     std::ifstream in(kData + "slocum_comet_2016-06-23_nav.csv");
