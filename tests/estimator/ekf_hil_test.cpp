@@ -69,6 +69,10 @@ void mission_surfacing(const std::string& mission, const model::VehicleParams& p
   fc.first_dive_gps_time = m.surfacing.first_dive_gps_time;
   fc.gps_fix_timeout = m.surfacing.gps_fix_timeout;
   if (const char* e = std::getenv("GLIDER_FIRST_DIVE_GPS_TIME")) fc.first_dive_gps_time = std::atof(e);
+  // Study knobs: GLIDER_PREROLL=s floats the hull unseen before the mission (FlightConfig::preroll),
+  // GLIDER_YOS=n flies n yos (e.g. 1 to study the first surfacing alone).
+  if (const char* e = std::getenv("GLIDER_PREROLL")) fc.preroll = std::atof(e);
+  if (const char* e = std::getenv("GLIDER_YOS")) fc.yos = std::atoi(e);
 }
 
 // first_bound: the first surfacing's error bound in % of the distance run (< 0: not asserted).

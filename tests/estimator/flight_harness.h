@@ -37,6 +37,11 @@ struct FlightConfig {
   // rest (EstimatorInput::floating_at_rest) during that wait.
   double first_dive_gps_time = 0.0;
   double gps_fix_timeout = 300.0;
+  // s the hull floats in surface trim, unseen, before the mission clock starts: a glider is put
+  // in the water minutes before its mission, so it starts at its floating equilibrium, not with
+  // the settling of a hull dropped at z = 0.05 m (whose slow creep through the water, decaying as
+  // 1/t under quadratic drag, the rest fusion would book as current). 0: start at z = 0.05 m.
+  double preroll = 0.0;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
   double psi0 = 20.0 * kDeg;         // initial heading
@@ -72,6 +77,13 @@ class SawtoothFlight {
     // At rest in the water (drifting with it).
     s.v = c.carry_current ? Eigen::Vector3d::Zero() : Eigen::Vector3d(s.attitude.toRotationMatrix().transpose() * c.current);
     plant_.set_state(s);
+    if (c.preroll > 0.0) {
+      model::Plant settle = plant_;
+      for (double t = 0.0; t < c.preroll; t += c.plant_dt) settle.step(c.plant_dt, commands());
+      model::State e = settle.state();
+      e.position.head<2>().setZero();
+      plant_.set_state(e);
+    }
   }
   // carry_current: the plant flies in still water and the harness carries the water; for a
   // uniform, steady current the water frame is inertial, so this is exact. model::Plant's own
