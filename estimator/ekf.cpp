@@ -49,6 +49,8 @@ void Ekf::reset() {
   P_.setIdentity();
   t_ = 0;
   gyro_held_.setZero();
+  accel_held_.setZero();
+  accel_held_valid_ = false;
   J_valid_ = false;
   imu_.clear();
   pressure_.clear();
@@ -78,6 +80,14 @@ ProcessInput Ekf::input(const ActuatorSnapshot& a) const {
   u.m_b = a.m_b;
   u.delta_r = a.delta_r;
   u.maneuvering = t_ - last_motion_utime_ < to_us(cfg_.maneuver_hold);
+  if (cfg_.stall_inertial && accel_held_valid_ && !process_.kinematic() && x_.p.z() >= cfg_.surface_depth) {
+    const Monitor& am = monitors_[idx(EstimatorSensor::kAccel)];
+    const bool accel_ok = !am.faulty() && !am.frozen && !am.stopped;
+    const Eigen::Vector3d k_b = x_.q.toRotationMatrix().row(2).transpose();
+    const bool plausible = (accel_held_ - x_.ba + cfg_.gravity * k_b).norm() <= cfg_.inertial_max_accel;
+    u.inertial = accel_ok && plausible && std::abs(std::atan2(x_.v.z(), x_.v.x())) > cfg_.stall_alpha;
+    u.specific_force = accel_held_;
+  }
   return u;
 }
 
@@ -286,9 +296,10 @@ void Ekf::propagate_to(std::int64_t t_us) {
     const std::int64_t step = std::min(max_step, t_us - t_);
     const double dt = static_cast<double>(step) * 1e-6;
     const Eigen::Vector3d vd = process_.v_dot(x_, u);
-    if (!J_valid_) {
+    if (!J_valid_ || J_inertial_ != u.inertial) {
       process_.jacobian(x_, u, vd, J_);
       J_valid_ = true;
+      J_inertial_ = u.inertial;
     }
     Covariance F;
     process_.propagate(x_, u, dt, J_, vd, &F);
@@ -373,12 +384,16 @@ void Ekf::fuse_imu(const ImuEntry& e) {
   if (e.a.moving) last_motion_utime_ = e.m.utime;
   const bool gyro_ok = !mon(EstimatorSensor::kGyro).faulty();
   if (gyro_ok) gyro_held_ = e.m.angular_rate;
+  accel_held_ = e.m.specific_force;
+  accel_held_valid_ = e.m.specific_force.allFinite();
   const ProcessInput u = input(e.a);
   const Eigen::Vector3d w = GliderProcess::omega(x_, u);
   const Eigen::Vector3d vd = process_.v_dot(x_, u);
   process_.jacobian(x_, u, vd, J_);
   J_valid_ = true;
-  if (!mon(EstimatorSensor::kAccel).faulty() || mon(EstimatorSensor::kAccel).gate_fault) {
+  J_inertial_ = u.inertial;
+  // In the inertial stall mode the accelerometer drives the velocity: fusing it as well would count it twice.
+  if (!u.inertial && (!mon(EstimatorSensor::kAccel).faulty() || mon(EstimatorSensor::kAccel).gate_fault)) {
     if (!mon(EstimatorSensor::kAccel).frozen && !mon(EstimatorSensor::kAccel).stopped) {
       MeasJacobian<3> H;
       const Eigen::Vector3d h = accel_model(x_, w, vd, J_, process_.gravity(), &H);

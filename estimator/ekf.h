@@ -133,8 +133,11 @@ class Ekf {
   Covariance P_ = Covariance::Identity();
   std::int64_t t_ = 0;
   Eigen::Vector3d gyro_held_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_held_ = Eigen::Vector3d::Zero();  // the last specific force (the stall's inertial input)
+  bool accel_held_valid_ = false;
   DynamicsJacobian J_;
   bool J_valid_ = false;
+  bool J_inertial_ = false;  // J_ is of the inertial stall mode
 
   Ring<ImuEntry, 64> imu_;
   Ring<PressureEntry, 32> pressure_;

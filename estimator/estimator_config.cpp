@@ -37,6 +37,8 @@ void EstimatorConfig::validate() const {
   non_negative(maneuver_hold, "maneuver_hold");
   positive(surface_velocity_process_noise, "surface_velocity_process_noise");
   positive(stall_velocity_process_noise, "stall_velocity_process_noise");
+  positive(inertial_velocity_noise, "inertial_velocity_noise");
+  positive(inertial_max_accel, "inertial_max_accel");
   require(std::isfinite(stall_alpha) && stall_alpha > 0.0 && stall_alpha < M_PI / 2, "stall_alpha", "must be in (0, pi/2) rad");
   require(std::isfinite(surface_depth) && surface_depth >= 0.0 && surface_depth < 10.0, "surface_depth",
           "must be in [0, 10) m");
@@ -197,6 +199,8 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"surface_depth", {&c.surface_depth, 0.0, 9.99}},
       {"stall_velocity_process_noise", {&c.stall_velocity_process_noise, 1e-7, 10.0}},
       {"stall_alpha", {&c.stall_alpha, 0.01, 1.57}},
+      {"inertial_velocity_noise", {&c.inertial_velocity_noise, 1e-7, 10.0}},
+      {"inertial_max_accel", {&c.inertial_max_accel, 0.01, 50.0}},
 
       {"position_process_noise", {&c.position_process_noise, 0.0, 10.0}},
       {"current_random_walk", {&c.current_random_walk, 0.0, 1.0}},
@@ -272,6 +276,11 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       const int i = as_int(v, file, key);
       if (i < 1 || i > 100000) fail(file, v.Mark(), key, std::to_string(i) + " out of range [1, 100000]");
       *jt->second = i;
+    } else if (key == "stall_inertial") {
+      const std::string b = v.IsScalar() ? v.Scalar() : std::string();
+      if (b == "true") c.stall_inertial = true;
+      else if (b == "false") c.stall_inertial = false;
+      else fail(file, v.Mark(), key, "expected true or false, got '" + b + "'");
     } else if (key == "process_model") {
       const std::string m = v.IsScalar() ? v.Scalar() : std::string();
       if (m == "glider_model") c.process_model = ProcessModelKind::kGliderModel;

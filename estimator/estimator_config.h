@@ -54,6 +54,15 @@ struct EstimatorConfig {
   // attaches: more velocity noise there too.
   double stall_velocity_process_noise = 2.0e-3;    // m/s^2/sqrt(Hz)
   double stall_alpha = 0.4363323129985824;        // rad (25 deg, model::SteadyGlideOptions::alpha_max)
+  // In the stall, under the surface layer and with the accelerometer healthy, integrate the
+  // measured specific force for the velocity instead of the model (ProcessInput::inertial):
+  // the model cannot say when the flow attaches, the accelerometer sees it (docs/estimator.md).
+  bool stall_inertial = true;
+  double inertial_velocity_noise = 0.01;          // m/s^2/sqrt(Hz): accelerometer noise, vibration, its bias
+  // A sample whose implied acceleration (f - b_a + g R^T e3) is larger than this is not taken as
+  // the input (a glider's hull accelerates by a few 0.1 m/s^2): that step flies the model, and the
+  // accelerometer is fused and gated as usual, so a spike cannot kick the velocity.
+  double inertial_max_accel = 1.0;                // m/s^2
   double position_process_noise = 1.0e-3;   // m/sqrt(s)
   double current_random_walk = 2.0e-4;      // m/s/sqrt(s)
   double buoyancy_random_walk = 2.0e-5;     // kg/sqrt(s)

@@ -71,6 +71,10 @@ model::State GliderProcess::model_state(const NavState& x, const ProcessInput& u
 
 Eigen::Vector3d GliderProcess::v_dot(const NavState& x, const ProcessInput& u) const {
   if (!plant_) return Eigen::Vector3d::Zero();
+  if (u.inertial) {
+    const Eigen::Vector3d k_b = x.q.toRotationMatrix().row(2).transpose();  // R^T e3
+    return u.specific_force - x.ba - omega(x, u).cross(x.v) + g_ * k_b;
+  }
   Eigen::Vector3d vd, wd;
   plant_->accelerations(model_state(x, u, omega(x, u)), Eigen::Vector3d::Zero(), vd, wd);
   return vd;
@@ -83,6 +87,17 @@ void GliderProcess::jacobian(const NavState& x, const ProcessInput& u, const Eig
     return;
   }
   const Eigen::Vector3d w0 = omega(x, u);
+  if (u.inertial) {  // analytic: the inverse of measurement_models.h's accel_model
+    J = DynamicsJacobian{};
+    J.d_theta = g_ * skew(x.q.toRotationMatrix().row(2).transpose());
+    J.d_v = -skew(w0);
+    J.d_omega = skew(x.v);
+    // The bias's -I is left out on purpose (d_ba stays zero; its effect over the few seconds of a
+    // stall is in inertial_velocity_noise): carried, it correlates the position with the bias,
+    // and the next inflection, whose moving-mass acceleration the model leaves out, books that
+    // misfit as bias and moves the position by metres (docs/estimator.md, session 6).
+    return;
+  }
   const model::State s0 = model_state(x, u, w0);
   Eigen::Vector3d vd, wd;
   auto eval = [&](const model::State& s) {
@@ -132,6 +147,7 @@ void GliderProcess::propagate(NavState& x, const ProcessInput& u, double dt, con
     f.block<3, 3>(kIdxV, kIdxV) += J.d_v * dt;
     f.block<3, 1>(kIdxV, kIdxMb) = J.d_mb * dt;
     f.block<3, 1>(kIdxV, kIdxP + 2) = J.d_z * dt;
+    f.block<3, 3>(kIdxV, kIdxBa) = J.d_ba * dt;
     if (u.gyro_ok) {
       // -J_r(omega dt) dt, J_r to first order: the bias enters through Exp((omega - b) dt).
       f.block<3, 3>(kIdxTh, kIdxBg) = -(Eigen::Matrix3d::Identity() - 0.5 * skew(w * dt)) * dt;
@@ -155,6 +171,7 @@ void GliderProcess::add_process_noise(Covariance& P, const NavState& x, const Pr
   double v_noise = u.maneuvering ? c.velocity_process_noise : c.steady_velocity_process_noise;
   if (x.p.z() < c.surface_depth) v_noise = c.surface_velocity_process_noise;
   else if (!plant_) v_noise = c.kinematic_velocity_process_noise;
+  else if (u.inertial) v_noise = c.inertial_velocity_noise;
   else if (std::abs(std::atan2(x.v.z(), x.v.x())) > c.stall_alpha) v_noise = c.stall_velocity_process_noise;
   add(kIdxV, 3, v_noise);
   add(kIdxBg, 3, c.gyro_bias_random_walk);

@@ -24,6 +24,11 @@ struct ProcessInput {
   double m_b = 0.0;      // kg, measured ballast (the state's offset is added)
   double delta_r = 0.0;  // rad
   bool maneuvering = true;  // the actuators moved within maneuver_hold (velocity noise: docs/estimator.md)
+  // In the stall (EstimatorConfig::stall_inertial): the velocity integrates the measured specific
+  // force (an INS's mechanization) instead of the glider model, whose eq. 21-22 fits do not hold
+  // there and cannot time the flow's attachment. The accelerometer is then the input, not fused.
+  bool inertial = false;
+  Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();  // m/s^2, measured (bias not removed)
 };
 
 // Partial derivatives of the model's v_dot (body, m/s^2) at a state: columns are the body-frame
@@ -34,6 +39,7 @@ struct DynamicsJacobian {
   Eigen::Matrix3d d_omega = Eigen::Matrix3d::Zero();
   Eigen::Vector3d d_mb = Eigen::Vector3d::Zero();
   Eigen::Vector3d d_z = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d d_ba = Eigen::Matrix3d::Zero();  // accelerometer bias: zero, also in the inertial mode (jacobian())
 };
 
 class GliderProcess {
@@ -50,7 +56,8 @@ class GliderProcess {
   static Eigen::Vector3d omega(const NavState& x, const ProcessInput& u) {
     return u.gyro_ok ? Eigen::Vector3d(u.gyro - x.bg) : Eigen::Vector3d::Zero();
   }
-  // v_dot of the glider model (through-the-water velocity, body axes).
+  // v_dot of the glider model (through-the-water velocity, body axes); with u.inertial, of the
+  // measured specific force: f - b_a - omega x v + g R^T e3.
   Eigen::Vector3d v_dot(const NavState& x, const ProcessInput& u) const;
   // Its Jacobian. The model is double-only code, so it is differentiated here by forward
   // differences of the model's own function (steps in jacobian_steps); tested against central

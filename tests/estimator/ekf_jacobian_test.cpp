@@ -111,6 +111,50 @@ TEST_P(JacobianTest, TransitionMatrixMatchesFiniteDifferencesOfTheStep) {
   }
 }
 
+// The stall's inertial mode (ProcessInput::inertial: v_dot from the measured specific force, an
+// INS's mechanization) through the same check: its analytic J. The velocity's dependence on the
+// accelerometer bias (-I dt) is left out of F by design (process_model.cpp); the test holds that
+// block to exactly that and the rest to the finite differences.
+TEST_P(JacobianTest, InertialTransitionMatrixMatchesFiniteDifferencesOfTheStep) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double dt = 0.02;
+  for (int trial = 0; trial < 50; ++trial) {
+    Case c = random_case(rng, p_);
+    c.u.inertial = true;
+    c.u.specific_force = Eigen::Vector3d(0.3 * U(rng), 0.3 * U(rng), -9.8 + 0.3 * U(rng));
+    DynamicsJacobian J;
+    const Eigen::Vector3d vd = process_->v_dot(c.x, c.u);
+    process_->jacobian(c.x, c.u, vd, J);
+    EXPECT_EQ(J.d_ba.cwiseAbs().maxCoeff(), 0.0);
+    NavState x0 = c.x;
+    Covariance F;
+    process_->propagate(x0, c.u, dt, J, vd, &F);
+    auto f = [&](const NavState& x) {
+      NavState y = x;
+      DynamicsJacobian Jx;
+      process_->propagate(y, c.u, dt, Jx, process_->v_dot(x, c.u), nullptr);
+      return y;
+    };
+    Covariance num;
+    for (int i = 0; i < kN; ++i) {
+      const double h = step_for(i);
+      num.col(i) = (difference(f(inject(c.x, unit(i, h))), x0) - difference(f(inject(c.x, unit(i, -h))), x0)) / (2 * h);
+    }
+    EXPECT_LT((num.block<3, 3>(kIdxV, kIdxBa) + Eigen::Matrix3d::Identity() * dt).cwiseAbs().maxCoeff(), 1e-9);
+    num.block<3, 3>(kIdxV, kIdxBa).setZero();
+    EXPECT_LT((F - num).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << "\nF - num\n" << (F - num);
+    // A body at rest in the water measures -g R^T e3: the mechanization gives v_dot = 0 there.
+    NavState rest = c.x;
+    rest.v.setZero();
+    rest.ba.setZero();
+    ProcessInput ur = c.u;
+    ur.gyro = rest.bg;
+    ur.specific_force = -cfg_.gravity * Eigen::Vector3d(rest.q.toRotationMatrix().row(2).transpose());
+    EXPECT_LT(process_->v_dot(rest, ur).norm(), 1e-12);
+  }
+}
+
 TEST_P(JacobianTest, MeasurementJacobiansMatchFiniteDifferences) {
   std::mt19937_64 rng(13);
   const double g = process_->gravity();

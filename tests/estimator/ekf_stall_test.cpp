@@ -1,0 +1,95 @@
+// ROGUE's first dive from true rest (issue 9; docs/estimator.md "First surfacing", session 6): the
+// hull sinks stalled until its flow attaches at about 0.9 m, where the surge jumps from 0.08 to
+// 0.25 m/s in a second. The glider model cannot time that; the filter flies the accelerometer
+// through the stall (EstimatorConfig::stall_inertial). Through the sensor emulators, the harness
+// started at the floating equilibrium (FlightConfig::preroll). GLIDER_STALL_INERTIAL=0 flies the
+// old mode, which loses seeds 3-5 here (a study knob, not on in CI).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "estimator/ekf.h"
+#include "tests/estimator/emulated_sensors.h"
+#include "tests/estimator/sim_runner.h"
+
+namespace glider::estimator::testing {
+namespace {
+
+EstimatorConfig stall_config() {
+  EstimatorConfig c;
+  if (const char* e = std::getenv("GLIDER_STALL_INERTIAL")) c.stall_inertial = std::string(e) != "0";
+  return c;
+}
+
+FlightConfig from_rest() {
+  FlightConfig fc;
+  fc.m0 = 0.3;
+  fc.bottom = 30.0;
+  fc.yos = 1;
+  fc.preroll = 600.0;
+  fc.first_dive_gps_time = 300.0;  // tools/missions/rogue_survey.yaml
+  return fc;
+}
+
+TEST(EkfStall, RogueFirstDiveFromTrueRestKeepsTheFilter) {
+  const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
+  for (int seed = 3; seed <= 5; ++seed) {
+    const FlightConfig fc = from_rest();
+    SawtoothFlight f(p, fc);
+    EmulatedSensors sensors(static_cast<std::uint64_t>(seed));
+    Ekf ekf(p, stall_config());
+    const RunMetrics m = run_sawtooth(ekf, f, sensors);
+    print_metrics(("rogue from rest, seed " + std::to_string(seed)).c_str(), m);
+    ASSERT_EQ(m.surfacings.size(), 1u);
+    EXPECT_TRUE(m.always_healthy_after_init) << "seed " << seed;
+    EXPECT_EQ(m.fault_bits_seen, 0u) << "seed " << seed;
+    EXPECT_LT(m.surfacings[0].ekf_error, 0.02 * m.surfacings[0].distance) << "seed " << seed;
+    EXPECT_LT(m.depth_rms, 0.02) << "seed " << seed;
+  }
+}
+
+// In the stall the accelerometer is the velocity's input and is not gated; a spike there must not
+// reach the velocity (EstimatorConfig::inertial_max_accel): the step flies the model and the spike
+// is fused, and rejected, as a measurement.
+// Largest velocity error (m/s) from the first dive start to 400 s, with `spikes` samples of +20
+// m/s^2 surge while the hull sinks stalled at 0.6-0.85 m (seed 3, ROGUE from rest).
+double max_velocity_error_with_spikes(int spikes, int* spiked, bool* healthy) {
+  const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
+  SawtoothFlight f(p, from_rest());
+  EmulatedSensors sensors(3);
+  Ekf ekf(p, stall_config());
+  EstimatorInput in;
+  *spiked = 0;
+  double max_v_err = 0.0;
+  while (f.time() < 400.0 && sensors.tick(f, in)) {
+    const double z = f.plant().state().position.z();
+    if (f.phase() == Phase::kDive && z > 0.6 && z < 0.85 && in.imu_new && *spiked < spikes) {
+      in.imu.specific_force.x() += 20.0;
+      ++*spiked;
+    }
+    ekf.step(in);
+    const Estimate& e = ekf.estimate();
+    if (f.phase() == Phase::kDive && e.initialised)
+      max_v_err = std::max(max_v_err, (e.velocity_body - f.truth_nav().v).norm());
+  }
+  *healthy = ekf.health().healthy;
+  return max_v_err;
+}
+
+TEST(EkfStall, AccelerometerSpikeInTheStallDoesNotKickTheVelocity) {
+  int n0 = 0, n5 = 0;
+  bool h0 = false, h5 = false;
+  const double clean = max_velocity_error_with_spikes(0, &n0, &h0);
+  const double spiked = max_velocity_error_with_spikes(5, &n5, &h5);
+  std::printf("accelerometer spike in the stall: %d samples; max velocity error in the dive to 400 s %.4f m/s "
+              "without, %.4f m/s with\n", n5, clean, spiked);
+  EXPECT_EQ(n5, 5);
+  // 20 m/s^2 for 5 samples taken as the input would add metres per second.
+  EXPECT_LT(spiked, clean + 0.01);
+  EXPECT_TRUE(h0);
+  EXPECT_TRUE(h5);
+}
+
+}  // namespace
+}  // namespace glider::estimator::testing
