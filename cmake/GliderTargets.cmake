@@ -12,8 +12,11 @@ if(GLIDER_SANITIZE)
   # (and then misbehave under it), while plain ASan and the rest of UBSan pass them.
   # float-cast-overflow is not in -fsanitize=undefined: a double -> integer conversion out of
   # range is UB that otherwise goes unseen (the square-wave schedule had one).
+  # -Wno-maybe-uninitialized: with the sanitizers' instrumentation GCC 12 reports libstdc++'s own
+  # std::function inside <regex> as maybe uninitialized at -O1 (GCC's manual warns that
+  # -fsanitize builds give false warnings); the Release build keeps the warning.
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize=vptr
-    -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(GLIDER_TSAN)

@@ -60,7 +60,7 @@ TEST(GpsdSource, ReadsFixesFromGpsfake) {
   {
     std::ofstream f(file);
     for (int s = 0; s < 40; ++s) {
-      char t[16];
+      char t[24];
       std::snprintf(t, sizeof t, "1200%02d.00", s);
       f << nmea_checksum(std::string("GPRMC,") + t + ",A,5920.0000,N,01803.0000,E,1.0,90.0,181226,,,A");
       f << nmea_checksum(std::string("GPGGA,") + t + ",5920.0000,N,01803.0000,E,1,08,0.9,0.0,M,0.0,M,,");

@@ -22,6 +22,11 @@ std::atomic<bool> g_count{false};
 std::atomic<long> g_allocs{0};
 }  // namespace
 
+// The replacement pair is matched (new is malloc, delete is free); GCC's heuristic cannot see it
+// (-Wmismatched-new-delete at -O1, e.g. the sanitizer build).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpragmas"
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   if (g_count.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -29,6 +34,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace glider::estimator::testing {
 namespace {

@@ -31,6 +31,11 @@ thread_local bool g_count_allocations = false;
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// The replacement pair is matched (new is malloc, delete is free); GCC's heuristic cannot see it
+// (-Wmismatched-new-delete at -O1, e.g. the sanitizer build).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpragmas"
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   if (g_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -38,6 +43,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace glider::firmware {
 namespace {
