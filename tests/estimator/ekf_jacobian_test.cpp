@@ -84,29 +84,36 @@ TEST_P(JacobianTest, ModelAccelerationJacobianMatchesCentralDifferences) {
   }
 }
 
+// One prediction step of dt from c: the analytic F (returned through F) and the central
+// differences of the real nonlinear step (the model's v_dot at each perturbed state).
+Covariance numeric_transition(const GliderProcess& process, const Case& c, double dt, Covariance& F,
+                              DynamicsJacobian& J) {
+  const Eigen::Vector3d vd = process.v_dot(c.x, c.u);
+  process.jacobian(c.x, c.u, vd, J);
+  NavState x0 = c.x;
+  process.propagate(x0, c.u, dt, J, vd, &F);
+  auto f = [&](const NavState& x) {
+    NavState y = x;
+    DynamicsJacobian Jx;
+    process.propagate(y, c.u, dt, Jx, process.v_dot(x, c.u), nullptr);
+    return y;
+  };
+  Covariance num;
+  for (int i = 0; i < kN; ++i) {
+    const double h = step_for(i);
+    num.col(i) = (difference(f(inject(c.x, unit(i, h))), x0) - difference(f(inject(c.x, unit(i, -h))), x0)) / (2 * h);
+  }
+  return num;
+}
+
 TEST_P(JacobianTest, TransitionMatrixMatchesFiniteDifferencesOfTheStep) {
   std::mt19937_64 rng(12);
   const double dt = 0.02;
   for (int trial = 0; trial < 50; ++trial) {
     const Case c = random_case(rng, p_);
-    DynamicsJacobian J;
-    const Eigen::Vector3d vd = process_->v_dot(c.x, c.u);
-    process_->jacobian(c.x, c.u, vd, J);
-    NavState x0 = c.x;
     Covariance F;
-    process_->propagate(x0, c.u, dt, J, vd, &F);
-    // f(x) = one step from x, with the model's v_dot at x (the real nonlinear step).
-    auto f = [&](const NavState& x) {
-      NavState y = x;
-      DynamicsJacobian Jx;
-      process_->propagate(y, c.u, dt, Jx, process_->v_dot(x, c.u), nullptr);
-      return y;
-    };
-    Covariance num;
-    for (int i = 0; i < kN; ++i) {
-      const double h = step_for(i);
-      num.col(i) = (difference(f(inject(c.x, unit(i, h))), x0) - difference(f(inject(c.x, unit(i, -h))), x0)) / (2 * h);
-    }
+    DynamicsJacobian J;
+    const Covariance num = numeric_transition(*process_, c, dt, F, J);
     EXPECT_LT((F - num).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << "\nF - num\n" << (F - num);
   }
 }
@@ -123,24 +130,10 @@ TEST_P(JacobianTest, InertialTransitionMatrixMatchesFiniteDifferencesOfTheStep) 
     Case c = random_case(rng, p_);
     c.u.inertial = true;
     c.u.specific_force = Eigen::Vector3d(0.3 * U(rng), 0.3 * U(rng), -9.8 + 0.3 * U(rng));
-    DynamicsJacobian J;
-    const Eigen::Vector3d vd = process_->v_dot(c.x, c.u);
-    process_->jacobian(c.x, c.u, vd, J);
-    EXPECT_EQ(J.d_ba.cwiseAbs().maxCoeff(), 0.0);
-    NavState x0 = c.x;
     Covariance F;
-    process_->propagate(x0, c.u, dt, J, vd, &F);
-    auto f = [&](const NavState& x) {
-      NavState y = x;
-      DynamicsJacobian Jx;
-      process_->propagate(y, c.u, dt, Jx, process_->v_dot(x, c.u), nullptr);
-      return y;
-    };
-    Covariance num;
-    for (int i = 0; i < kN; ++i) {
-      const double h = step_for(i);
-      num.col(i) = (difference(f(inject(c.x, unit(i, h))), x0) - difference(f(inject(c.x, unit(i, -h))), x0)) / (2 * h);
-    }
+    DynamicsJacobian J;
+    Covariance num = numeric_transition(*process_, c, dt, F, J);
+    EXPECT_EQ(J.d_ba.cwiseAbs().maxCoeff(), 0.0);
     EXPECT_LT((num.block<3, 3>(kIdxV, kIdxBa) + Eigen::Matrix3d::Identity() * dt).cwiseAbs().maxCoeff(), 1e-9);
     num.block<3, 3>(kIdxV, kIdxBa).setZero();
     EXPECT_LT((F - num).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << "\nF - num\n" << (F - num);
