@@ -95,6 +95,14 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
                       "clock); lockstep needs hil.plant: internal");
   if (external && !options_.faults_file.empty())
     throw ConfigError(options_.faults_file + ": fault scenarios need hil.plant: internal");
+  // The HIL sea is the vehicle file's nominal density (hil_world.cpp); a filter told another water
+  // misreads the float line and the depth, and floats degrees off in attitude (docs/estimator.md).
+  const double rho_filter = config_.estimator.density_at(0.0);
+  if (hil && std::abs(rho_filter - vehicle_.nominal_density) > 0.01 * vehicle_.nominal_density)
+    std::fprintf(stderr,
+                 "gliderd: warning: the estimator's water is %.1f kg/m^3 (sensors.water_density or estimator) but the "
+                 "HIL sea is the vehicle's nominal %.1f kg/m^3 (%s)\n",
+                 rho_filter, vehicle_.nominal_density, config_.vehicle_file.c_str());
   if (options_.lockstep) {
     // Simulated time starts at 1 s, not 0, so that nothing may take 0 for "never".
     auto c = std::make_unique<drivers::ManualClock>(1000000);

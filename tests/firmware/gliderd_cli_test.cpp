@@ -102,6 +102,22 @@ TEST(GliderdCli, CheckConfigAcceptsTheShippedBenchConfig) {
   EXPECT_EQ(r.status, 0) << r.output;
 }
 
+// HIL flies the vehicle file's nominal density (the UPPGlider's 1030): a config that tells the
+// estimator other water is named at start (found with ROGUE on the UPPGlider's 1030: the floating
+// attitude 5 deg off).
+TEST(GliderdCli, HilWarnsWhenTheEstimatorsWaterIsNotTheSimulatedSea) {
+  const std::string dir = testing::temp_dir("cli");
+  const std::string cfg = write_config(dir, testing::hil_config_text(dir, testing::test_lcm_url(12),
+                                                                      "tests/firmware/data/test_mission.yaml",
+                                                                      "sensors: {water_density: 1000}\n"));
+  const Result r = run("--config " + cfg + " --check-config");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: the estimator's water is 1000.0 kg/m^3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("nominal 1030.0"), std::string::npos) << r.output;
+  const std::string ok = write_config(testing::temp_dir("cli"), testing::hil_config_text(dir, testing::test_lcm_url(12)));
+  EXPECT_EQ(run("--config " + ok + " --check-config").output.find("warning: the estimator's water"), std::string::npos);
+}
+
 TEST(GliderdCli, MissingDeviceFailsWithAClearMessage) {
   const std::string dir = testing::temp_dir("cli");
   // hw mode on a machine without the bridge: the Linux backend must say which device is missing.
