@@ -11,26 +11,16 @@
 #include <string>
 #include <unistd.h>
 
+#include "tests/tools/cli_run.h"
+
 namespace {
 
 const std::string kSrc = GLIDER_SOURCE_DIR;
 const std::string kTool = std::string(GLIDER_BINARY_DIR) + "/tools/ident/glider-ident";
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = glider::testing::CliResult;
 
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = popen(("cd '" + kSrc + "' && '" + kTool + "' " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result run(const std::string& args) { return glider::testing::run_command("cd '" + kSrc + "' && '" + kTool + "' " + args); }
 
 // The diff (percent) at the end of the table row of `term`.
 double diff_percent(const std::string& out, const std::string& term) {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/tools/cli_run.h"
 #include "model/vehicle_params.h"
 
 namespace {
@@ -17,22 +18,9 @@ namespace {
 const std::string kSrc = GLIDER_SOURCE_DIR;
 const std::string kTool = std::string(GLIDER_BINARY_DIR) + "/tools/ident/glider-ident";
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = glider::testing::CliResult;
 
-Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = "cd '" + kSrc + "' && '" + kTool + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result run(const std::string& args) { return glider::testing::run_command("cd '" + kSrc + "' && '" + kTool + "' " + args); }
 
 std::string tmp(const std::string& name) { return std::string(GLIDER_BINARY_DIR) + "/ident_cli_test_" + name; }
 

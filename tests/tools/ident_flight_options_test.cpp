@@ -11,25 +11,15 @@
 #include <fstream>
 #include <string>
 
+#include "tests/tools/cli_run.h"
+
 namespace {
 
 const std::string kTool = std::string(GLIDER_BINARY_DIR) + "/tools/ident/glider-ident";
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = glider::testing::CliResult;
 
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = ::popen((kTool + " flight " + args + " 2>&1").c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result run(const std::string& args) { return glider::testing::run_command(kTool + " flight " + args); }
 
 // A small sawtooth log in the generic CSV layout (the comet ctd_flight column names).
 std::string write_log() {

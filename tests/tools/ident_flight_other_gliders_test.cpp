@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/tools/cli_run.h"
+
 namespace {
 
 const std::string kTool = std::string(GLIDER_BINARY_DIR) + "/tools/ident/glider-ident";
@@ -27,42 +29,16 @@ const std::string kSeaCols =
     " --col-depth depth_m --col-pitch pitch_rad --col-ballast ballast_cc --col-density '' --col-speed '' "
     "--rho0 1025 --mass 59";
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = glider::testing::CliResult;
 
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = popen(("'" + kTool + "' " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result run(const std::string& args) { return glider::testing::run_command("'" + kTool + "' " + args); }
 
 std::string tmp(const std::string& name) {
   return std::string(GLIDER_BINARY_DIR) + "/ident_other_" + std::to_string(::getpid()) + "_" + name;
 }
 
-using Table = std::map<std::string, std::vector<double>>;
-Table read_csv(const std::string& path) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> names;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) names.push_back(c);
-  Table t;  // (our own predictions file: LF line ends)
-  while (std::getline(f, line)) {
-    std::stringstream r(line);
-    std::size_t i = 0;
-    for (std::string c; std::getline(r, c, ',') && i < names.size(); ++i) t[names[i]].push_back(std::stod(c));
-  }
-  return t;
-}
+using Table = glider::testing::CsvTable;
+using glider::testing::read_csv;
 
 double printed_rms(const std::string& out, const std::string& label) {
   std::istringstream in(out);

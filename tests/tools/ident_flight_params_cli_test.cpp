@@ -15,48 +15,24 @@
 #include <string>
 #include <vector>
 
+#include "tests/tools/cli_run.h"
+
 namespace {
 
 const std::string kSrc = GLIDER_SOURCE_DIR;
 const std::string kTool = std::string(GLIDER_BINARY_DIR) + "/tools/ident/glider-ident";
 const std::string kComet = kSrc + "/../shared/data/real-glider/slocum_comet_2016-06-23_ctd_flight.csv";
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = glider::testing::CliResult;
 
-Result run(const std::string& args) {
-  Result r;
-  FILE* p = popen(("'" + kTool + "' " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result run(const std::string& args) { return glider::testing::run_command("'" + kTool + "' " + args); }
 
 std::string tmp(const std::string& name) {
   return std::string(GLIDER_BINARY_DIR) + "/ident_params_" + std::to_string(::getpid()) + "_" + name;
 }
 
-using Table = std::map<std::string, std::vector<double>>;
-Table read_csv(const std::string& path) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> names;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) names.push_back(c);
-  Table t;
-  while (std::getline(f, line)) {
-    std::stringstream r(line);
-    std::size_t i = 0;
-    for (std::string c; std::getline(r, c, ',') && i < names.size(); ++i) t[names[i]].push_back(std::stod(c));
-  }
-  return t;
-}
+using Table = glider::testing::CsvTable;
+using glider::testing::read_csv;
 
 // The RMS (cm/s) printed on the row starting with `label`.
 double printed_rms(const std::string& out, const std::string& label) {
