@@ -83,9 +83,8 @@ ProcessInput Ekf::input(const ActuatorSnapshot& a) const {
   if (cfg_.stall_inertial && accel_held_valid_ && !process_.kinematic() && x_.p.z() >= cfg_.surface_depth) {
     const Monitor& am = monitors_[idx(EstimatorSensor::kAccel)];
     const bool accel_ok = !am.faulty() && !am.frozen && !am.stopped;
-    const Eigen::Vector3d k_b = x_.q.toRotationMatrix().row(2).transpose();
-    const bool plausible = (accel_held_ - x_.ba + cfg_.gravity * k_b).norm() <= cfg_.inertial_max_accel;
-    u.inertial = accel_ok && plausible && std::abs(std::atan2(x_.v.z(), x_.v.x())) > cfg_.stall_alpha;
+    const bool plausible = process_.inertial_acceleration(x_, accel_held_).norm() <= cfg_.inertial_max_accel;
+    u.inertial = accel_ok && plausible && process_.stalled(x_);
     u.specific_force = accel_held_;
   }
   return u;

@@ -72,8 +72,7 @@ model::State GliderProcess::model_state(const NavState& x, const ProcessInput& u
 Eigen::Vector3d GliderProcess::v_dot(const NavState& x, const ProcessInput& u) const {
   if (!plant_) return Eigen::Vector3d::Zero();
   if (u.inertial) {
-    const Eigen::Vector3d k_b = x.q.toRotationMatrix().row(2).transpose();  // R^T e3
-    return u.specific_force - x.ba - omega(x, u).cross(x.v) + g_ * k_b;
+    return inertial_acceleration(x, u.specific_force) - omega(x, u).cross(x.v);
   }
   Eigen::Vector3d vd, wd;
   plant_->accelerations(model_state(x, u, omega(x, u)), Eigen::Vector3d::Zero(), vd, wd);
@@ -89,7 +88,7 @@ void GliderProcess::jacobian(const NavState& x, const ProcessInput& u, const Eig
   const Eigen::Vector3d w0 = omega(x, u);
   if (u.inertial) {  // analytic: the inverse of measurement_models.h's accel_model
     J = DynamicsJacobian{};
-    J.d_theta = g_ * skew(x.q.toRotationMatrix().row(2).transpose());
+    J.d_theta = g_ * skew(down_in_body(x.q));
     J.d_v = -skew(w0);
     J.d_omega = skew(x.v);
     // The bias's -I is left out on purpose (d_ba stays zero; its effect over the few seconds of a
@@ -172,7 +171,7 @@ void GliderProcess::add_process_noise(Covariance& P, const NavState& x, const Pr
   if (x.p.z() < c.surface_depth) v_noise = c.surface_velocity_process_noise;
   else if (!plant_) v_noise = c.kinematic_velocity_process_noise;
   else if (u.inertial) v_noise = c.inertial_velocity_noise;
-  else if (std::abs(std::atan2(x.v.z(), x.v.x())) > c.stall_alpha) v_noise = c.stall_velocity_process_noise;
+  else if (stalled(x)) v_noise = c.stall_velocity_process_noise;
   add(kIdxV, 3, v_noise);
   add(kIdxBg, 3, c.gyro_bias_random_walk);
   add(kIdxBa, 3, c.accel_bias_random_walk);

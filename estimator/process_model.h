@@ -4,6 +4,7 @@
 // body velocity it integrates is the velocity through the water (exact for a uniform, steady
 // current: the water frame is then inertial). Driven by the measured actuator positions and the
 // bias-corrected gyro. Position integrates R v + current. Allocation-free after construction.
+#include <cmath>
 #include <optional>
 
 #include <Eigen/Core>
@@ -55,6 +56,12 @@ class GliderProcess {
   // Body angular rate the model sees: gyro - bias (0 when the gyro is left out).
   static Eigen::Vector3d omega(const NavState& x, const ProcessInput& u) {
     return u.gyro_ok ? Eigen::Vector3d(u.gyro - x.bg) : Eigen::Vector3d::Zero();
+  }
+  // Beyond the flow angles of the eq. 21-22 fits (|alpha| > stall_alpha by the state's velocity).
+  bool stalled(const NavState& x) const { return std::abs(std::atan2(x.v.z(), x.v.x())) > cfg_.stall_alpha; }
+  // The body's acceleration a measured specific force f implies, f - b_a + g R^T e3 (body axes).
+  Eigen::Vector3d inertial_acceleration(const NavState& x, const Eigen::Vector3d& f) const {
+    return f - x.ba + g_ * down_in_body(x.q);
   }
   // v_dot of the glider model (through-the-water velocity, body axes); with u.inertial, of the
   // measured specific force: f - b_a - omega x v + g R^T e3.

@@ -97,8 +97,9 @@ Runtime::Runtime(const RuntimeConfig& config, const RuntimeOptions& options)
     throw ConfigError(options_.faults_file + ": fault scenarios need hil.plant: internal");
   // The HIL sea is the vehicle file's nominal density (hil_world.cpp); a filter told another water
   // misreads the float line and the depth, and floats degrees off in attitude (docs/estimator.md).
+  constexpr double kDensityWarnFraction = 0.01;  // about 10 kg/m^3, more than surface seawater varies
   const double rho_filter = config_.estimator.density_at(0.0);
-  if (hil && std::abs(rho_filter - vehicle_.nominal_density) > 0.01 * vehicle_.nominal_density)
+  if (hil && std::abs(rho_filter - vehicle_.nominal_density) > kDensityWarnFraction * vehicle_.nominal_density)
     std::fprintf(stderr,
                  "gliderd: warning: the estimator's water is %.1f kg/m^3 (sensors.water_density or estimator) but the "
                  "HIL sea is the vehicle's nominal %.1f kg/m^3 (%s)\n",
