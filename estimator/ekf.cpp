@@ -246,7 +246,7 @@ void Ekf::try_initialise() {
   var(kIdxTh, 2, cfg_.initial_tilt_sigma);
   // Body-frame attitude error: the heading uncertainty is about NED z; R e_z-body ~ NED z only
   // when level, so spread it over the body axes by R^T e3.
-  const Eigen::Vector3d k_b = x_.q.toRotationMatrix().row(2).transpose();
+  const Eigen::Vector3d k_b = down_in_body(x_.q);
   P_.block<3, 3>(kIdxTh, kIdxTh) +=
       (cfg_.initial_heading_sigma * cfg_.initial_heading_sigma) * (k_b * k_b.transpose());
   var(kIdxV, 3, cfg_.initial_velocity_sigma);

@@ -36,10 +36,10 @@ inline Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   return m;
 }
 
-// Exp of a rotation vector as a unit quaternion (second-order series near 0).
 // The NED down axis in body axes, R^T e3 (gravity's direction as the body sees it).
 inline Eigen::Vector3d down_in_body(const Eigen::Quaterniond& q) { return q.toRotationMatrix().row(2).transpose(); }
 
+// Exp of a rotation vector as a unit quaternion (second-order series near 0).
 inline Eigen::Quaterniond quat_exp(const Eigen::Vector3d& phi) {
   const double a = phi.norm();
   if (a < 1e-8) {

@@ -88,12 +88,14 @@ const glider_msgs::vehicle_state_t* nearest(const std::vector<glider_msgs::vehic
   return best;
 }
 
-// Truth depth at t, linear between the two samples around it (false outside them).
-bool truth_depth_at(const std::vector<glider_msgs::vehicle_state_t>& v, std::int64_t t, double& z) {
+// The truth's depth and pitch at t, linear between the two 10 Hz samples around it (false outside
+// them): pitch moves up to several deg/s in the pitch-over, too fast for the nearest sample.
+bool truth_at(const std::vector<glider_msgs::vehicle_state_t>& v, std::int64_t t, double& z, double& theta) {
   for (std::size_t i = 1; i < v.size(); ++i) {
     if (v[i - 1].utime <= t && t <= v[i].utime && v[i].utime > v[i - 1].utime) {
       const double f = static_cast<double>(t - v[i - 1].utime) / static_cast<double>(v[i].utime - v[i - 1].utime);
       z = v[i - 1].position_ned[2] + f * (v[i].position_ned[2] - v[i - 1].position_ned[2]);
+      theta = v[i - 1].euler[1] + f * (v[i].euler[1] - v[i - 1].euler[1]);
       return true;
     }
   }
@@ -163,13 +165,13 @@ TEST_F(ExternalPlant, GliderdFliesOnThePlantsBusesOverLcm) {
     const auto* s = nearest(l.truth, e.utime);
     ASSERT_NE(s, nullptr);
     if (std::llabs(s->utime - e.utime) > 60000) continue;  // 10 Hz truth: within 60 ms
-    double z = 0.0;
-    if (!truth_depth_at(l.truth, e.utime, z)) continue;
+    double z = 0.0, theta = 0.0;
+    if (!truth_at(l.truth, e.utime, z, theta)) continue;
     ++compared;
     worst_depth = std::max(worst_depth, std::abs(e.position_ned[2] - z));
-    worst_pitch = std::max(worst_pitch, std::abs(e.euler[1] - s->euler[1]));
+    worst_pitch = std::max(worst_pitch, std::abs(e.euler[1] - theta));
     EXPECT_NEAR(e.position_ned[2], z, 0.03) << "depth at t " << e.utime;
-    EXPECT_NEAR(e.euler[1], s->euler[1], 1.0 * M_PI / 180.0) << "pitch at t " << e.utime;
+    EXPECT_NEAR(e.euler[1], theta, 1.0 * M_PI / 180.0) << "pitch at t " << e.utime;
   }
   EXPECT_GT(compared, 50);
   std::printf("max depth %.2f m; %d estimates compared: worst depth error %.3f m, pitch %.2f deg\n", max_depth,
