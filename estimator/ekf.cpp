@@ -65,6 +65,7 @@ void Ekf::reset() {
   have_act_ = false;
   resting_ = false;
   rest_from_ = rest_to_ = -1;
+  stall_since_ = -1;
   have_imu_ = have_mag_ = have_pressure_ = have_gps_ = have_attitude_ = false;
   est_ = Estimate{};
   est_.n_states = kN;
@@ -84,7 +85,8 @@ ProcessInput Ekf::input(const ActuatorSnapshot& a) const {
     const Monitor& am = monitors_[idx(EstimatorSensor::kAccel)];
     const bool accel_ok = !am.faulty() && !am.frozen && !am.stopped;
     const bool plausible = process_.inertial_acceleration(x_, accel_held_).norm() <= cfg_.inertial_max_accel;
-    u.inertial = accel_ok && plausible && process_.stalled(x_);
+    const bool fresh = stall_since_ >= 0 && t_ - stall_since_ <= to_us(cfg_.inertial_max_time);
+    u.inertial = accel_ok && plausible && fresh && process_.stalled(x_);
     u.specific_force = accel_held_;
   }
   return u;
@@ -305,6 +307,7 @@ void Ekf::propagate_to(std::int64_t t_us) {
     P_ = F * P_ * F.transpose();
     process_.add_process_noise(P_, x_, u, dt);
     clamp_covariance();
+    if (u.inertial) health_.inertial_time += dt;
     t_ += step;
   }
 }
@@ -379,6 +382,11 @@ bool Ekf::fuse(EstimatorSensor s, const Eigen::Matrix<double, M, 1>& y, const Ei
 
 void Ekf::fuse_imu(const ImuEntry& e) {
   propagate_to(e.m.utime);
+  if (x_.p.z() >= cfg_.surface_depth && process_.stalled(x_)) {
+    if (stall_since_ < 0) stall_since_ = e.m.utime;
+  } else {
+    stall_since_ = -1;
+  }
   act_held_ = e.a;
   if (e.a.moving) last_motion_utime_ = e.m.utime;
   const bool gyro_ok = !mon(EstimatorSensor::kGyro).faulty();
@@ -578,6 +586,7 @@ void Ekf::publish(std::int64_t t_us) {
     if (gyro_ok) u.gyro = e.m.angular_rate;
   }
   if (t_us > t) process_.propagate(xo, u, (t_us - t) * 1e-6, J_, vd, nullptr);
+  if (!all_finite(xo)) xo = x_;  // the model's v_dot non-finite here (Ekf::step): the delayed state as it is
 
   est_.utime = t_us;
   est_.initialised = initialised_;
@@ -612,7 +621,20 @@ void Ekf::step(const EstimatorInput& in) {
   Monitor& p = mon(EstimatorSensor::kPressure);
   p.stopped = (in.utime - p.last_utime) > to_us(cfg_.pressure_timeout);
 
+  // The last finite state, for a step that comes out non-finite (a model evaluated far outside
+  // its fits can give a NaN): the estimate published is never NaN, and the health says so. The
+  // state is held over the step, not re-flown: the filter time moves on (re-flying from the old
+  // time would make every later step longer than the one before).
+  const NavState x0 = x_;
+  const Covariance P0 = P_;
   process_events(in.utime - to_us(cfg_.fusion_horizon));
+  const bool finite = all_finite(x_) && P_.allFinite();
+  if (!finite) {
+    x_ = x0;
+    P_ = P0;
+    J_valid_ = false;
+    ++health_.numeric_failures;
+  }
   publish(in.utime);
 
   health_.fault_bits = 0;
@@ -623,7 +645,7 @@ void Ekf::step(const EstimatorInput& in) {
     else if (m.nis_avg > cfg_.nis_high_ratio) nis_high = true;
   }
   health_.nis_high = nis_high;
-  health_.healthy = initialised_ && !health_.covariance_bound_exceeded && !nis_high && P_.allFinite();
+  health_.healthy = initialised_ && finite && !health_.covariance_bound_exceeded && !nis_high;
 }
 
 }  // namespace glider::estimator

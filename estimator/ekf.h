@@ -138,6 +138,9 @@ class Ekf {
   DynamicsJacobian J_;
   bool J_valid_ = false;
   bool J_inertial_ = false;  // J_ is of the inertial stall mode
+  // Filter time the filter's own velocity entered the stall under the surface layer (-1: not in
+  // it); the inertial mode flies at most EstimatorConfig::inertial_max_time from there.
+  std::int64_t stall_since_ = -1;
 
   Ring<ImuEntry, 64> imu_;
   Ring<PressureEntry, 32> pressure_;

@@ -39,6 +39,7 @@ void EstimatorConfig::validate() const {
   positive(stall_velocity_process_noise, "stall_velocity_process_noise");
   positive(inertial_velocity_noise, "inertial_velocity_noise");
   positive(inertial_max_accel, "inertial_max_accel");
+  non_negative(inertial_max_time, "inertial_max_time");
   require(std::isfinite(stall_alpha) && stall_alpha > 0.0 && stall_alpha < M_PI / 2, "stall_alpha", "must be in (0, pi/2) rad");
   require(std::isfinite(surface_depth) && surface_depth >= 0.0 && surface_depth < 10.0, "surface_depth",
           "must be in [0, 10) m");
@@ -201,6 +202,7 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"stall_alpha", {&c.stall_alpha, 0.01, 1.57}},
       {"inertial_velocity_noise", {&c.inertial_velocity_noise, 1e-7, 10.0}},
       {"inertial_max_accel", {&c.inertial_max_accel, 0.01, 50.0}},
+      {"inertial_max_time", {&c.inertial_max_time, 0.0, 3600.0}},
 
       {"position_process_noise", {&c.position_process_noise, 0.0, 10.0}},
       {"current_random_walk", {&c.current_random_walk, 0.0, 1.0}},

@@ -63,6 +63,12 @@ struct EstimatorConfig {
   // the input (a glider's hull accelerates by a few 0.1 m/s^2): that step flies the model, and the
   // accelerometer is fused and gated as usual, so a spike cannot kick the velocity.
   double inertial_max_accel = 1.0;                // m/s^2
+  // The longest stretch flown on the accelerometer alone, from the moment the filter's own
+  // velocity enters the stall; it re-arms only once that velocity has left the stall. Unaided, a
+  // tilt error of 0.1 deg leaks 0.017 m/s^2 of gravity into the velocity, and a velocity gone wrong
+  // looks stalled in turn: without this bound the mode can keep itself on and run away
+  // (docs/estimator.md, "First surfacing", session 7). A real stall at the dive start lasts seconds.
+  double inertial_max_time = 5.0;                 // s
   double position_process_noise = 1.0e-3;   // m/sqrt(s)
   double current_random_walk = 2.0e-4;      // m/s/sqrt(s)
   double buoyancy_random_walk = 2.0e-5;     // kg/sqrt(s)

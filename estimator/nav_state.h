@@ -2,6 +2,8 @@
 // The filter's nominal state and its error state (docs/estimator.md, "State"). The attitude error
 // is a rotation vector in body axes: R_true = R exp([dtheta]x) (multiplicative update); every
 // other error is additive.
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -29,6 +31,11 @@ struct NavState {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   double mb = 0.0;
 };
+
+inline bool all_finite(const NavState& x) {
+  return x.p.allFinite() && x.q.coeffs().allFinite() && x.v.allFinite() && x.bg.allFinite() && x.ba.allFinite() &&
+         x.c.allFinite() && std::isfinite(x.mb);
+}
 
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   Eigen::Matrix3d m;

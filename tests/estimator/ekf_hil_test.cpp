@@ -35,20 +35,25 @@ struct Summary {
   Eigen::Matrix<double, kN, 1> nees_state = Eigen::Matrix<double, kN, 1>::Zero();
 };
 
+// The worse of two figures, a NaN (a run whose estimate went non-finite) the worst of all: std::max
+// and std::min would drop it and let that run pass.
+double worst(double a, double b) { return std::isnan(a) || std::isnan(b) ? NAN : std::max(a, b); }
+double least(double a, double b) { return std::isnan(a) || std::isnan(b) ? NAN : std::min(a, b); }
+
 void accumulate(Summary& s, const RunMetrics& m) {
-  s.att_max = std::max(s.att_max, m.attitude_rms);
-  s.dep_max = std::max(s.dep_max, m.depth_rms);
-  s.cur_max = std::max(s.cur_max, m.current_error_after_two);
+  s.att_max = worst(s.att_max, m.attitude_rms);
+  s.dep_max = worst(s.dep_max, m.depth_rms);
+  s.cur_max = worst(s.cur_max, m.current_error_after_two);
   if (!m.surfacings.empty()) {
     const Surfacing& su = m.surfacings[0];
-    s.first_pct_max = std::max(s.first_pct_max, 100.0 * su.ekf_error / su.distance);
+    s.first_pct_max = worst(s.first_pct_max, 100.0 * su.ekf_error / su.distance);
     s.first_pct_sum += 100.0 * su.ekf_error / su.distance;
-    s.first_ratio_min = std::min(s.first_ratio_min, su.dr_error / std::max(su.ekf_error, 1e-9));
+    s.first_ratio_min = least(s.first_ratio_min, su.dr_error / std::max(su.ekf_error, 1e-9));
   }
   for (std::size_t i = 1; i < m.surfacings.size(); ++i) {
     const Surfacing& su = m.surfacings[i];
-    s.worst_pct = std::max(s.worst_pct, 100.0 * su.ekf_error / su.distance);
-    s.dr_ratio_min = std::min(s.dr_ratio_min, su.dr_error / std::max(su.ekf_error, 1e-9));
+    s.worst_pct = worst(s.worst_pct, 100.0 * su.ekf_error / su.distance);
+    s.dr_ratio_min = least(s.dr_ratio_min, su.dr_error / std::max(su.ekf_error, 1e-9));
   }
   s.nees_sum += m.nees_sum;
   s.nees_n += m.nees_samples;

@@ -6,6 +6,7 @@
 // old mode, which loses seeds 3-5 here (a study knob, not on in CI).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -16,9 +17,11 @@
 namespace glider::estimator::testing {
 namespace {
 
+// GLIDER_INERTIAL_MAX_TIME=s overrides EstimatorConfig::inertial_max_time (a study knob too).
 EstimatorConfig stall_config() {
   EstimatorConfig c;
   if (const char* e = std::getenv("GLIDER_STALL_INERTIAL")) c.stall_inertial = std::string(e) != "0";
+  if (const char* e = std::getenv("GLIDER_INERTIAL_MAX_TIME")) c.inertial_max_time = std::atof(e);
   return c;
 }
 
@@ -47,6 +50,67 @@ TEST(EkfStall, RogueFirstDiveFromTrueRestKeepsTheFilter) {
     EXPECT_LT(m.surfacings[0].ekf_error, 0.02 * m.surfacings[0].distance) << "seed " << seed;
     EXPECT_LT(m.depth_rms, 0.02) << "seed " << seed;
   }
+}
+
+// The inertial mode is bounded in time (EstimatorConfig::inertial_max_time). Found with a 600 s GPS
+// wait, seed 29, the CI harness's start (session 7): the hull's flow attached at 0.6 m while the
+// filter, its pitch 0.3 deg off in the pitch-over, integrated the surge down instead of up; its own
+// velocity then looked stalled, which kept the mode on, and the unaided velocity ran away (sway 7
+// m/s in 150 s, the state non-finite at 780 s). Bounded at 10 or 20 s the model takes over too late
+// (lost: 105 % of the distance); at 3 or 5 s it holds (1.35-1.40 %); unbounded, or without the
+// mode, lost. The three seeds from rest above fly it for 2.3-2.4 s.
+TEST(EkfStall, InertialModeIsBoundedInTime) {
+  const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
+  FlightConfig fc;
+  fc.m0 = 0.3;
+  fc.bottom = 30.0;
+  fc.yos = 1;
+  fc.first_dive_gps_time = 600.0;
+  SawtoothFlight f(p, fc);
+  EmulatedSensors sensors(29);
+  const EstimatorConfig c = stall_config();
+  Ekf ekf(p, c);
+  const RunMetrics m = run_sawtooth(ekf, f, sensors);
+  print_metrics("rogue, 600 s wait, seed 29", m);
+  ASSERT_EQ(m.surfacings.size(), 1u);
+  EXPECT_TRUE(m.always_healthy_after_init);
+  EXPECT_EQ(m.fault_bits_seen, 0u);
+  EXPECT_LT(m.surfacings[0].ekf_error, 0.02 * m.surfacings[0].distance);
+  EXPECT_LT(m.depth_rms, 0.02);
+  EXPECT_GT(m.inertial_time, 0.0);  // the stall was flown on the accelerometer, for a while
+}
+
+// A filter driven far outside the model's fits (the same run, unbounded: its state came out
+// non-finite at 775 s, where the model's v_dot is NaN) publishes no NaN: the step is undone,
+// counted and unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that.
+TEST(EkfStall, ADivergedFilterPublishesNoNaN) {
+  const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
+  FlightConfig fc;
+  fc.m0 = 0.3;
+  fc.bottom = 30.0;
+  fc.yos = 1;
+  fc.first_dive_gps_time = 600.0;
+  SawtoothFlight f(p, fc);
+  EmulatedSensors sensors(29);
+  EstimatorConfig c;
+  c.inertial_max_time = 3600.0;  // the unbounded mode of session 6
+  Ekf ekf(p, c);
+  EstimatorInput in;
+  bool all_finite_out = true, unhealthy_seen = false;
+  while (f.time() < 900.0 && sensors.tick(f, in)) {
+    ekf.step(in);
+    const Estimate& e = ekf.estimate();
+    if (!e.initialised) continue;
+    all_finite_out = all_finite_out && e.position_ned.allFinite() && e.velocity_body.allFinite() &&
+                     e.attitude.coeffs().allFinite() && e.current_ne.allFinite() && std::isfinite(e.buoyancy_offset);
+    unhealthy_seen = unhealthy_seen || !ekf.health().healthy;
+  }
+  std::printf("diverged filter: %u numeric failures undone, unhealthy seen %d\n", ekf.health().numeric_failures,
+              unhealthy_seen);
+  EXPECT_GT(ekf.health().numeric_failures, 0u);  // it did diverge (else this test tests nothing)
+  EXPECT_TRUE(all_finite_out);
+  EXPECT_TRUE(unhealthy_seen);
+  EXPECT_FALSE(ekf.health().healthy);
 }
 
 // In the stall the accelerometer is the velocity's input and is not gated; a spike there must not

@@ -249,6 +249,8 @@ TEST(EstimatorConfig, RefusesUnknownDuplicateAndOutOfRangeKeysWithFileAndLine) {
   EXPECT_NE(parse_error("- 1\n- 2\n").find("expected a mapping"), std::string::npos);
   EXPECT_EQ(parse_error("stall_inertial: yes\n"), "est.yaml:1: stall_inertial: expected true or false, got 'yes'");
   EXPECT_NE(parse_error("inertial_max_accel: 0\n").find("est.yaml:1: inertial_max_accel: 0 out of range"), std::string::npos);
+  EXPECT_NE(parse_error("inertial_max_time: -1\n").find("est.yaml:1: inertial_max_time: -1 out of range"), std::string::npos);
+  EXPECT_EQ(parse_estimator_config(YAML::Load("inertial_max_time: 3\n"), "est.yaml").inertial_max_time, 3.0);
   EXPECT_FALSE(parse_estimator_config(YAML::Load("stall_inertial: false\n"), "est.yaml").stall_inertial);
   EXPECT_TRUE(EstimatorConfig{}.stall_inertial);
 }

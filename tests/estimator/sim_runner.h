@@ -38,6 +38,7 @@ struct RunMetrics {
   bool always_healthy_after_init = true;
   std::uint32_t fault_bits_seen = 0;
   std::uint32_t late = 0;
+  double inertial_time = 0.0;  // s flown on the accelerometer in the stall (EstimatorHealth)
   double sim_time = 0.0;
 };
 
@@ -138,16 +139,17 @@ RunMetrics run_sawtooth(Ekf& ekf, SawtoothFlight& f, Sensors& sensors, double wa
   m.depth_rms = n > 0 ? std::sqrt(dep2 / static_cast<double>(n)) : 0.0;
   m.current_error = (ekf.estimate().current_ne - f.current_ne()).norm();
   m.late = ekf.health().late_samples;
+  m.inertial_time = ekf.health().inertial_time;
   m.sim_time = f.time();
   return m;
 }
 
 inline void print_metrics(const char* name, const RunMetrics& m) {
   std::printf("%s: %.0f s, attitude RMS %.3f deg, depth RMS %.4f m, current error %.4f m/s (after 2: %.4f), "
-              "NEES mean %.2f (18 dof, %d samples), faults seen 0x%x, healthy %d\n",
+              "NEES mean %.2f (18 dof, %d samples), faults seen 0x%x, healthy %d, inertial %.1f s\n",
               name, m.sim_time, m.attitude_rms / kDeg, m.depth_rms, m.current_error, m.current_error_after_two,
               m.nees_samples ? m.nees_sum / m.nees_samples : 0.0, m.nees_samples, m.fault_bits_seen,
-              m.always_healthy_after_init);
+              m.always_healthy_after_init, m.inertial_time);
   if (m.nees_samples > 0) {
     std::printf("  per-state e^2/P:");
     for (int i = 0; i < kN; ++i) std::printf(" %.3f", m.nees_state(i) / m.nees_samples);
