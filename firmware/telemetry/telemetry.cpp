@@ -263,6 +263,8 @@ void Telemetry::handle_record(const TickRecord& r) {
     h.covariance_bound_exceeded = nh.covariance_bound_exceeded;
     h.nis_high = nh.nis_high;
     h.skipped_updates = static_cast<std::int32_t>(nh.skipped_updates);
+    h.numeric_failures = static_cast<std::int32_t>(nh.numeric_failures);
+    h.inertial_time = nh.inertial_time;
     emit("GLIDER_ESTIMATOR_HEALTH", h, t);
     glider_msgs::mission_status_t m{};
     const auto& ms = ctl.mission;
