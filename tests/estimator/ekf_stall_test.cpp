@@ -59,14 +59,17 @@ TEST(EkfStall, RogueFirstDiveFromTrueRestKeepsTheFilter) {
 // m/s in 150 s, the state non-finite at 780 s). Bounded at 10 or 20 s the model takes over too late
 // (lost: 105 % of the distance); at 3 or 5 s it holds (1.35-1.40 %); unbounded, or without the
 // mode, lost. The three seeds from rest above fly it for 2.3-2.4 s.
+// The same first dive to 30 m, from the CI harness's start (dropped, no preroll) after a 600 s GPS wait.
+FlightConfig after_a_long_wait() {
+  FlightConfig fc = from_rest();
+  fc.preroll = 0.0;
+  fc.first_dive_gps_time = 600.0;
+  return fc;
+}
+
 TEST(EkfStall, InertialModeIsBoundedInTime) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
-  FlightConfig fc;
-  fc.m0 = 0.3;
-  fc.bottom = 30.0;
-  fc.yos = 1;
-  fc.first_dive_gps_time = 600.0;
-  SawtoothFlight f(p, fc);
+  SawtoothFlight f(p, after_a_long_wait());
   EmulatedSensors sensors(29);
   const EstimatorConfig c = stall_config();
   Ekf ekf(p, c);
@@ -85,12 +88,7 @@ TEST(EkfStall, InertialModeIsBoundedInTime) {
 // counted and unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that.
 TEST(EkfStall, ADivergedFilterPublishesNoNaN) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
-  FlightConfig fc;
-  fc.m0 = 0.3;
-  fc.bottom = 30.0;
-  fc.yos = 1;
-  fc.first_dive_gps_time = 600.0;
-  SawtoothFlight f(p, fc);
+  SawtoothFlight f(p, after_a_long_wait());
   EmulatedSensors sensors(29);
   EstimatorConfig c;
   c.inertial_max_time = 3600.0;  // the unbounded mode of session 6
