@@ -52,13 +52,6 @@ TEST(EkfStall, RogueFirstDiveFromTrueRestKeepsTheFilter) {
   }
 }
 
-// The inertial mode is bounded in time (EstimatorConfig::inertial_max_time). Found with a 600 s GPS
-// wait, seed 29, the CI harness's start (session 7): the hull's flow attached at 0.6 m while the
-// filter, its pitch 0.3 deg off in the pitch-over, integrated the surge down instead of up; its own
-// velocity then looked stalled, which kept the mode on, and the unaided velocity ran away (sway 7
-// m/s in 150 s, the state non-finite at 780 s). Bounded at 10 or 20 s the model takes over too late
-// (lost: 105 % of the distance); at 3 or 5 s it holds (1.35-1.40 %); unbounded, or without the
-// mode, lost. The three seeds from rest above fly it for 2.3-2.4 s.
 // The same first dive to 30 m, from the CI harness's start (dropped, no preroll) after a 600 s GPS wait.
 FlightConfig after_a_long_wait() {
   FlightConfig fc = from_rest();
@@ -67,6 +60,13 @@ FlightConfig after_a_long_wait() {
   return fc;
 }
 
+// The inertial mode is bounded in time (EstimatorConfig::inertial_max_time). Found with a 600 s GPS
+// wait, seed 29, the CI harness's start (session 7): the hull's flow attached at 0.6 m while the
+// filter, its pitch 0.3 deg off in the pitch-over, integrated the surge down instead of up; its own
+// velocity then looked stalled, which kept the mode on, and the unaided velocity ran away (sway 7
+// m/s in 150 s, the state non-finite at 775 s). Bounded at 10 or 20 s the model takes over too late
+// (lost: 105 % of the distance); at 3 or 5 s it holds (1.35-1.40 %); unbounded, or without the
+// mode, lost. The three seeds from rest above fly it for 2.3-2.4 s.
 TEST(EkfStall, InertialModeIsBoundedInTime) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
   SawtoothFlight f(p, after_a_long_wait());

@@ -89,7 +89,7 @@ const glider_msgs::vehicle_state_t* nearest(const std::vector<glider_msgs::vehic
 }
 
 // The truth's depth and pitch at t, linear between the two 10 Hz samples around it (false outside
-// them): pitch moves up to several deg/s in the pitch-over, too fast for the nearest sample.
+// them), so that both are compared at the estimate's own time, not up to 50 ms off.
 bool truth_at(const std::vector<glider_msgs::vehicle_state_t>& v, std::int64_t t, double& z, double& theta) {
   for (std::size_t i = 1; i < v.size(); ++i) {
     if (v[i - 1].utime <= t && t <= v[i].utime && v[i].utime > v[i - 1].utime) {
