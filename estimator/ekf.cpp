@@ -586,7 +586,7 @@ void Ekf::publish(std::int64_t t_us) {
     if (gyro_ok) u.gyro = e.m.angular_rate;
   }
   if (t_us > t) process_.propagate(xo, u, (t_us - t) * 1e-6, J_, vd, nullptr);
-  if (!all_finite(xo)) xo = x_;  // the model's v_dot non-finite here (Ekf::step): the delayed state as it is
+  if (!all_finite(xo)) xo = x_;  // v_dot non-finite here (Ekf::step): the delayed state as it is
 
   est_.utime = t_us;
   est_.initialised = initialised_;
@@ -621,8 +621,8 @@ void Ekf::step(const EstimatorInput& in) {
   Monitor& p = mon(EstimatorSensor::kPressure);
   p.stopped = (in.utime - p.last_utime) > to_us(cfg_.pressure_timeout);
 
-  // The last finite state, for a step that comes out non-finite (a model evaluated far outside
-  // its fits can give a NaN): the estimate published is never NaN, and the health says so. The
+  // The last finite state, for a step that comes out non-finite (a diverged state grows until it
+  // overflows, and the model's v_dot there is inf - inf): the estimate published is never NaN, and the health says so. The
   // state is held over the step, not re-flown: the filter time moves on (re-flying from the old
   // time would make every later step longer than the one before).
   const NavState x0 = x_;

@@ -84,7 +84,7 @@ TEST(EkfStall, InertialModeIsBoundedInTime) {
 }
 
 // A filter driven far outside the model's fits (the same run, unbounded: its state came out
-// non-finite at 775 s, where the model's v_dot is NaN) publishes no NaN: the step is undone,
+// non-finite at 775 s, its velocity grown to 4e191 m/s, where v_dot is inf - inf) publishes no NaN: the step is undone,
 // counted and unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that.
 TEST(EkfStall, ADivergedFilterPublishesNoNaN) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
