@@ -459,6 +459,23 @@ void Ekf::fuse_gps(const GpsEntry& e) {
   const Eigen::Vector2d y = e.m.north_east - x_.p.head<2>();
   const bool fused = fuse<2>(EstimatorSensor::kGps, y, H, Eigen::Vector2d::Constant(acc * acc), cfg_.gps_gate,
                              cfg_.gps_gate_failures_for_fault, e.m.utime);
+  Monitor& g = mon(EstimatorSensor::kGps);
+  if (g.gate_fault && g.gate_passes == 0 && e.m.utime - g.gate_fault_since > to_us(cfg_.gps_reset_after)) {
+    // This fix fails too, as every one has since the GPS was declared faulty that long ago: a GPS
+    // glitch is over by then, so the filter, not the receiver, is off (PX4 EKF2 resets to GPS the
+    // same way). Position reset to the fix, uncorrelated; the current, which carried the position
+    // off under water, reopened.
+    x_.p.head<2>() = e.m.north_east;
+    for (int k = 0; k < 2; ++k) {
+      P_.row(kIdxP + k).setZero();
+      P_.col(kIdxP + k).setZero();
+      P_(kIdxP + k, kIdxP + k) = acc * acc;
+      P_(kIdxC + k, kIdxC + k) += cfg_.initial_current_sigma * cfg_.initial_current_sigma;
+    }
+    g.gate_fault = false;
+    g.gate_failures = 0;
+    ++health_.position_resets;
+  }
   if (fused && e.m.velocity_valid && e.m.velocity_ne.allFinite()) {
     MeasJacobian<2> Hv;
     const Eigen::Vector2d yv = e.m.velocity_ne - gps_velocity_model(x_, &Hv);

@@ -103,6 +103,11 @@ struct EstimatorConfig {
   // Pressure failing its gate this long while not frozen: the filter, not the sensor, has gone
   // wrong (PX4 EKF2 resets its height the same way): depth reset to the measurement.
   double depth_reset_after = 5.0;    // s
+  // GPS declared faulty by its gate this long ago and its newest fix failing too: the filter's
+  // north-east, not the receiver, has gone wrong (a glitch is over well within this), and it is
+  // reset to the fix. Longer than one surface interval of short dives, so that a GPS off for a
+  // whole surfacing is left out; a wrong filter is mended at the next surfacing or within this.
+  double gps_reset_after = 120.0;    // s
   // Health: NIS / dof averaged (time constant nis_time_constant) above nis_high_ratio: unhealthy.
   double nis_time_constant = 30.0;   // s
   double nis_high_ratio = 4.0;

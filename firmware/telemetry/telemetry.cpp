@@ -265,6 +265,8 @@ void Telemetry::handle_record(const TickRecord& r) {
     h.skipped_updates = static_cast<std::int32_t>(nh.skipped_updates);
     h.numeric_failures = static_cast<std::int32_t>(nh.numeric_failures);
     h.inertial_time = nh.inertial_time;
+    h.depth_resets = static_cast<std::int32_t>(nh.depth_resets);
+    h.position_resets = static_cast<std::int32_t>(nh.position_resets);
     emit("GLIDER_ESTIMATOR_HEALTH", h, t);
     glider_msgs::mission_status_t m{};
     const auto& ms = ctl.mission;

@@ -24,11 +24,11 @@ struct Tick {
 
 // Flies `fc`, lets `corrupt` alter each input before the filter sees it, calls `check` after.
 void fly(const FlightConfig& fc, std::uint64_t seed, double t_end, const std::function<void(double, EstimatorInput&)>& corrupt,
-         const std::function<void(const Tick&)>& check) {
+         const std::function<void(const Tick&)>& check, const EstimatorConfig& cfg = {}) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("uppglider"));
   SawtoothFlight f(p, fc);
   ScriptedSensors s(seed);
-  Ekf ekf(p, EstimatorConfig{});
+  Ekf ekf(p, cfg);
   EstimatorInput in;
   while (f.time() < t_end && s.tick(f, in)) {
     corrupt(f.time(), in);
@@ -178,6 +178,61 @@ TEST(EkfFaults, GpsJumpOf500mIsRejectedAndPositionStaysInBounds) {
   EXPECT_TRUE(declared);
   EXPECT_LT(max_err, 20.0);
   EXPECT_LT(max_ratio, 1.0);
+}
+
+// The other side of the gate: a filter whose north-east is 500 m off (as after a dive in a current
+// it had wrong) meets fixes that all disagree with it, surfacing after surfacing. It must not
+// leave the GPS out for good: gps_reset_after past the GPS's declaration, a fix that fails too
+// resets the position to it. Flown as the fixes moved 500 m from the second surfacing on (the same
+// innovations); the error is taken against the fixes' frame, truth + 500 m.
+struct OffFilterRun {
+  bool declared = false;
+  double err_end = 0.0;  // m, against truth + 500 m north, at the end
+  std::uint32_t resets = 0;
+  bool gps_faulty_at_end = false;
+};
+
+OffFilterRun fly_off_filter(double gps_reset_after) {
+  FlightConfig fc;
+  fc.yos = 3;
+  EstimatorConfig cfg;
+  cfg.gps_reset_after = gps_reset_after;
+  int surfacing = 0;
+  Phase last = Phase::kSurface;
+  OffFilterRun r;
+  fly(fc, 24, 1400.0,
+      [&](double, EstimatorInput& in) {
+        if (surfacing >= 2 && in.gps_new) in.gps.north_east.x() += 500.0;
+      },
+      [&](const Tick& k) {
+        if (k.f.phase() == Phase::kSurface && last == Phase::kClimb) ++surfacing;
+        last = k.f.phase();
+        if (surfacing < 2) return;
+        if (k.ekf.health().fault_bits & bit(EstimatorSensor::kGps)) r.declared = true;
+        r.err_end = (k.ekf.estimate().position_ned.head<2>() - (k.f.position().head<2>() + Eigen::Vector2d(500.0, 0.0))).norm();
+        r.resets = k.ekf.health().position_resets;
+        r.gps_faulty_at_end = (k.ekf.health().fault_bits & bit(EstimatorSensor::kGps)) != 0;
+      },
+      cfg);
+  EXPECT_EQ(surfacing, 3) << "the flight must reach its third surfacing";
+  return r;
+}
+
+TEST(EkfFaults, FilterOffBy500mIsResetToTheGpsAfterGpsResetAfter) {
+  const OffFilterRun with = fly_off_filter(EstimatorConfig{}.gps_reset_after);
+  const OffFilterRun without = fly_off_filter(86400.0);
+  std::printf("filter 500 m off: declared %d, resets %u, error at the end %.2f m, GPS faulty at the end %d "
+              "(never reset: resets %u, error %.1f m, GPS faulty %d)\n",
+              with.declared, with.resets, with.err_end, with.gps_faulty_at_end, without.resets, without.err_end,
+              without.gps_faulty_at_end);
+  EXPECT_TRUE(with.declared);  // left out at first, as a jump is
+  EXPECT_EQ(with.resets, 1u);
+  EXPECT_LT(with.err_end, 10.0);
+  EXPECT_FALSE(with.gps_faulty_at_end);
+  // Without the reset the GPS would stay out and the position 500 m off for good.
+  EXPECT_EQ(without.resets, 0u);
+  EXPECT_TRUE(without.gps_faulty_at_end);
+  EXPECT_GT(without.err_end, 400.0);
 }
 
 }  // namespace
