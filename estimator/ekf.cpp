@@ -14,6 +14,8 @@ namespace {
 constexpr std::uint32_t bit(EstimatorSensor s) { return 1u << static_cast<int>(s); }
 constexpr std::size_t idx(EstimatorSensor s) { return static_cast<std::size_t>(s); }
 std::int64_t to_us(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
+// s: a GPS fix this recent is where the vehicle is now (a re-initialisation takes it).
+constexpr double kFreshFix = 5.0;
 
 const EstimatorConfig& validated(const EstimatorConfig& c) {
   c.validate();
@@ -66,6 +68,7 @@ void Ekf::reset() {
   resting_ = false;
   rest_from_ = rest_to_ = -1;
   stall_since_ = -1;
+  diverged_since_ = -1;
   have_imu_ = have_mag_ = have_pressure_ = have_gps_ = have_attitude_ = false;
   est_ = Estimate{};
   est_.n_states = kN;
@@ -663,6 +666,25 @@ void Ekf::step(const EstimatorInput& in) {
   }
   health_.nis_high = nis_high;
   health_.healthy = initialised_ && finite && !health_.covariance_bound_exceeded && !nis_high;
+
+  // A filter gone wrong (a variance at its bound, or a step undone) stays wrong: the supervisor
+  // brings the vehicle up on its pressure sensor, and afloat, with a fix of the last seconds (or
+  // none ever: a tank), the filter starts again from its newest samples as at switch-on. Its counts
+  // are kept; its current, learnt again at the surface, is lost.
+  const bool diverged = health_.covariance_bound_exceeded || !finite;
+  if (!diverged) {
+    diverged_since_ = -1;
+  } else if (diverged_since_ < 0) {
+    diverged_since_ = in.utime;
+  }
+  const bool afloat = have_pressure_ && cfg_.depth_from_pressure(first_pressure_.pressure) < cfg_.surface_depth;
+  const bool fix_fresh = !have_gps_ || in.utime - first_gps_.utime <= to_us(kFreshFix);
+  if (diverged_since_ >= 0 && in.utime - diverged_since_ > to_us(cfg_.reinit_after) && afloat && fix_fresh) {
+    initialised_ = false;  // if the newest samples cannot start it now, the next steps try again
+    try_initialise();
+    diverged_since_ = -1;
+    ++health_.reinitialisations;
+  }
 }
 
 }  // namespace glider::estimator

@@ -127,6 +127,7 @@ struct EstimatorHealth {
   std::uint32_t invalid_samples = 0;  // marked invalid by the runtime: not used
   std::uint32_t depth_resets = 0;     // depth reset to the pressure after a long gate failure
   std::uint32_t position_resets = 0;  // north-east reset to GPS after its long gate failure
+  std::uint32_t reinitialisations = 0;  // started again afloat after reinit_after gone wrong
   double inertial_time = 0.0;         // s flown on the accelerometer in the stall (since start)
   // Steps whose state or covariance came out non-finite: undone (the last finite state and
   // covariance held over the step, its samples lost) and the filter unhealthy for the step.

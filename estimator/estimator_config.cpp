@@ -65,6 +65,7 @@ void EstimatorConfig::validate() const {
   positive(pressure_timeout, "pressure_timeout");
   positive(depth_reset_after, "depth_reset_after");
   positive(gps_reset_after, "gps_reset_after");
+  positive(reinit_after, "reinit_after");
   positive(nis_time_constant, "nis_time_constant");
   require(std::isfinite(nis_high_ratio) && nis_high_ratio > 1.0, "nis_high_ratio", "must be > 1");
   require(std::isfinite(declination) && std::abs(declination) <= M_PI, "declination", "must be in [-pi, pi] rad");
@@ -226,6 +227,7 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"pressure_timeout", {&c.pressure_timeout, 1e-3, 60.0}},
       {"depth_reset_after", {&c.depth_reset_after, 0.1, 3600.0}},
       {"gps_reset_after", {&c.gps_reset_after, 1.0, 86400.0}},
+      {"reinit_after", {&c.reinit_after, 1.0, 86400.0}},
       {"nis_time_constant", {&c.nis_time_constant, 0.1, 3600.0}},
       {"nis_high_ratio", {&c.nis_high_ratio, 1.0001, 1000.0}},
       {"declination", {&c.declination, -M_PI, M_PI}},

@@ -108,6 +108,9 @@ struct EstimatorConfig {
   // reset to the fix. Longer than one surface interval of short dives, so that a GPS off for a
   // whole surfacing is left out; a wrong filter is mended at the next surfacing or within this.
   double gps_reset_after = 120.0;    // s
+  // A variance at its bound or a step undone (non-finite) this long: the filter has gone wrong,
+  // and once afloat (by the pressure) with a fresh fix it starts again from its sensors.
+  double reinit_after = 60.0;        // s
   // Health: NIS / dof averaged (time constant nis_time_constant) above nis_high_ratio: unhealthy.
   double nis_time_constant = 30.0;   // s
   double nis_high_ratio = 4.0;

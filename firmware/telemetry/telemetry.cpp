@@ -267,6 +267,7 @@ void Telemetry::handle_record(const TickRecord& r) {
     h.inertial_time = nh.inertial_time;
     h.depth_resets = static_cast<std::int32_t>(nh.depth_resets);
     h.position_resets = static_cast<std::int32_t>(nh.position_resets);
+    h.reinitialisations = static_cast<std::int32_t>(nh.reinitialisations);
     emit("GLIDER_ESTIMATOR_HEALTH", h, t);
     glider_msgs::mission_status_t m{};
     const auto& ms = ctl.mission;

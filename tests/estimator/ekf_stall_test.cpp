@@ -86,7 +86,7 @@ TEST(EkfStall, InertialModeIsBoundedInTime) {
 // A filter driven far outside the model's fits (the same run, unbounded: its state came out
 // non-finite at 775 s, its velocity grown to 4e191 m/s, where v_dot is inf - inf) publishes no NaN: the step is undone,
 // counted and unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that.
-TEST(EkfStall, ADivergedFilterPublishesNoNaN) {
+TEST(EkfStall, ADivergedFilterPublishesNoNaNAndStartsAgainAfloat) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
   SawtoothFlight f(p, after_a_long_wait());
   EmulatedSensors sensors(29);
@@ -109,6 +109,27 @@ TEST(EkfStall, ADivergedFilterPublishesNoNaN) {
   EXPECT_TRUE(all_finite_out);
   EXPECT_TRUE(unhealthy_seen);
   EXPECT_FALSE(ekf.health().healthy);
+  EXPECT_EQ(ekf.health().reinitialisations, 0u);  // under water it stays as it is
+
+  // Afloat again (the flight climbs back and floats 60 s with GPS), the filter starts again from
+  // its sensors (EstimatorConfig::reinit_after) and is healthy and where the fixes say.
+  double pos_err = NAN, att_err = NAN;
+  bool healthy_end = false;
+  while (sensors.tick(f, in)) {
+    ekf.step(in);
+    const Estimate& e = ekf.estimate();
+    all_finite_out = all_finite_out && e.position_ned.allFinite() && e.attitude.coeffs().allFinite();
+    healthy_end = ekf.health().healthy;
+    pos_err = (e.position_ned.head<2>() - f.position().head<2>()).norm();
+    att_err = Eigen::AngleAxisd(e.attitude.conjugate() * f.truth_nav().q).angle();
+  }
+  std::printf("afloat again at %.0f s: %u re-initialisation(s), healthy %d, position error %.2f m, attitude error %.2f deg\n",
+              f.time(), ekf.health().reinitialisations, healthy_end, pos_err, att_err / kDeg);
+  EXPECT_EQ(ekf.health().reinitialisations, 1u);
+  EXPECT_TRUE(healthy_end);
+  EXPECT_TRUE(all_finite_out);
+  EXPECT_LT(pos_err, 10.0);
+  EXPECT_LT(att_err, 2.0 * kDeg);
 }
 
 // In the stall the accelerometer is the velocity's input and is not gated; a spike there must not

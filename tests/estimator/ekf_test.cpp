@@ -253,6 +253,7 @@ TEST(EstimatorConfig, RefusesUnknownDuplicateAndOutOfRangeKeysWithFileAndLine) {
   EXPECT_EQ(parse_estimator_config(YAML::Load("inertial_max_time: 3\n"), "est.yaml").inertial_max_time, 3.0);
   EXPECT_NE(parse_error("gps_reset_after: 0.5\n").find("est.yaml:1: gps_reset_after: 0.5 out of range"), std::string::npos);
   EXPECT_EQ(parse_estimator_config(YAML::Load("gps_reset_after: 600\n"), "est.yaml").gps_reset_after, 600.0);
+  EXPECT_NE(parse_error("reinit_after: 0\n").find("est.yaml:1: reinit_after: 0 out of range"), std::string::npos);
   EXPECT_FALSE(parse_estimator_config(YAML::Load("stall_inertial: false\n"), "est.yaml").stall_inertial);
   EXPECT_TRUE(EstimatorConfig{}.stall_inertial);
 }
