@@ -16,6 +16,7 @@ constexpr std::size_t idx(EstimatorSensor s) { return static_cast<std::size_t>(s
 std::int64_t to_us(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
 // s: a GPS fix this recent is where the vehicle is now (a re-initialisation takes it).
 constexpr double kFreshFix = 5.0;
+bool valid_sigma(const Eigen::Vector3d& sigma) { return sigma.minCoeff() > 0.0 && sigma.allFinite(); }
 
 const EstimatorConfig& validated(const EstimatorConfig& c) {
   c.validate();
@@ -133,84 +134,64 @@ void Ekf::ingest(const EstimatorInput& in) {
     act_utime_ = am.utime;
     have_act_ = true;
   }
-  if (in.imu_new) {
+  if (in.imu_new && admit(in.imu.valid, in.imu.utime)) {
     const ImuMeasurement& m = in.imu;
-    if (!m.valid) {
-      ++health_.invalid_samples;
-    } else if (initialised_ && m.utime <= t_) {
-      ++health_.late_samples;
-    } else {
-      check_frozen(mon(EstimatorSensor::kGyro), m.angular_rate);
-      check_frozen(mon(EstimatorSensor::kAccel), m.specific_force);
-      if (m.mag_fresh) check_frozen(mon(EstimatorSensor::kMag), m.magnetic_field);
-      mon(EstimatorSensor::kGyro).last_utime = m.utime;
-      mon(EstimatorSensor::kAccel).last_utime = m.utime;
-      if (m.mag_fresh) mon(EstimatorSensor::kMag).last_utime = m.utime;
-      if (initialised_) {
-        if (!imu_.push({m, act_})) ++health_.buffer_overflows;
-      }
-      if (!have_imu_ || m.utime >= first_imu_.utime) first_imu_ = m;
-      have_imu_ = true;
-      if (m.mag_fresh) {
-        first_mag_ = m.magnetic_field;
-        have_mag_ = true;
-      }
+    check_frozen(mon(EstimatorSensor::kGyro), m.angular_rate);
+    check_frozen(mon(EstimatorSensor::kAccel), m.specific_force);
+    if (m.mag_fresh) check_frozen(mon(EstimatorSensor::kMag), m.magnetic_field);
+    mon(EstimatorSensor::kGyro).last_utime = m.utime;
+    mon(EstimatorSensor::kAccel).last_utime = m.utime;
+    if (m.mag_fresh) mon(EstimatorSensor::kMag).last_utime = m.utime;
+    keep(imu_, ImuEntry{m, act_});
+    if (!have_imu_ || m.utime >= first_imu_.utime) first_imu_ = m;
+    have_imu_ = true;
+    if (m.mag_fresh) {
+      first_mag_ = m.magnetic_field;
+      have_mag_ = true;
     }
   }
-  if (in.pressure_new) {
+  if (in.pressure_new && admit(in.pressure.valid && std::isfinite(in.pressure.pressure), in.pressure.utime)) {
     const PressureMeasurement& m = in.pressure;
-    if (!m.valid || !std::isfinite(m.pressure)) {
-      ++health_.invalid_samples;
-    } else if (initialised_ && m.utime <= t_) {
-      ++health_.late_samples;
-    } else {
-      Monitor& pm = mon(EstimatorSensor::kPressure);
-      check_frozen(pm, Eigen::Vector3d(m.pressure, 0.0, 0.0));
-      pm.last_utime = m.utime;
-      if (initialised_ && !pressure_.push({m, act_})) ++health_.buffer_overflows;
-      first_pressure_ = m;
-      have_pressure_ = true;
-    }
+    Monitor& pm = mon(EstimatorSensor::kPressure);
+    check_frozen(pm, Eigen::Vector3d(m.pressure, 0.0, 0.0));
+    pm.last_utime = m.utime;
+    keep(pressure_, PressureEntry{m, act_});
+    first_pressure_ = m;
+    have_pressure_ = true;
   }
-  if (in.gps_new) {
+  if (in.gps_new && admit(in.gps.valid && in.gps.north_east.allFinite(), in.gps.utime)) {
     const GpsMeasurement& m = in.gps;
-    if (!m.valid || !m.north_east.allFinite()) {
-      ++health_.invalid_samples;
-    } else if (initialised_ && m.utime <= t_) {
-      ++health_.late_samples;
-    } else {
-      mon(EstimatorSensor::kGps).last_utime = m.utime;
-      if (initialised_ && !gps_.push({m, act_})) ++health_.buffer_overflows;
-      first_gps_ = m;
-      have_gps_ = true;
-    }
+    mon(EstimatorSensor::kGps).last_utime = m.utime;
+    keep(gps_, GpsEntry{m, act_});
+    first_gps_ = m;
+    have_gps_ = true;
   }
-  if (in.attitude_new) {
-    const AttitudeMeasurement& m = in.attitude;
-    if (!m.valid || !m.euler.allFinite() || !(m.sigma.minCoeff() > 0.0) || !m.sigma.allFinite()) {
-      ++health_.invalid_samples;
-    } else if (initialised_ && m.utime <= t_) {
-      ++health_.late_samples;
-    } else {
-      Monitor& atm = mon(EstimatorSensor::kAttitude);
-      check_frozen(atm, m.euler);
-      atm.last_utime = m.utime;
-      if (initialised_ && !attitude_.push({m})) ++health_.buffer_overflows;
-      first_attitude_ = m;
-      have_attitude_ = true;
-    }
+  const AttitudeMeasurement& att = in.attitude;
+  if (in.attitude_new && admit(att.valid && att.euler.allFinite() && valid_sigma(att.sigma), att.utime)) {
+    Monitor& atm = mon(EstimatorSensor::kAttitude);
+    check_frozen(atm, att.euler);
+    atm.last_utime = att.utime;
+    keep(attitude_, AttitudeEntry{att});
+    first_attitude_ = att;
+    have_attitude_ = true;
   }
-  if (in.water_velocity_new) {
-    const WaterVelocityMeasurement& m = in.water_velocity;
-    if (!m.valid || !m.v_body.allFinite() || !(m.sigma.minCoeff() > 0.0) || !m.sigma.allFinite()) {
-      ++health_.invalid_samples;
-    } else if (initialised_ && m.utime <= t_) {
-      ++health_.late_samples;
-    } else {
-      mon(EstimatorSensor::kWaterVelocity).last_utime = m.utime;
-      if (initialised_ && !water_velocity_.push({m})) ++health_.buffer_overflows;
-    }
+  const WaterVelocityMeasurement& wv = in.water_velocity;
+  if (in.water_velocity_new && admit(wv.valid && wv.v_body.allFinite() && valid_sigma(wv.sigma), wv.utime)) {
+    mon(EstimatorSensor::kWaterVelocity).last_utime = wv.utime;
+    keep(water_velocity_, WaterVelocityEntry{wv});
   }
+}
+
+bool Ekf::admit(bool valid, std::int64_t utime) {
+  if (!valid) {
+    ++health_.invalid_samples;
+    return false;
+  }
+  if (initialised_ && utime <= t_) {
+    ++health_.late_samples;  // never fused as if it were new
+    return false;
+  }
+  return true;
 }
 
 void Ekf::try_initialise() {

@@ -101,6 +101,13 @@ class Ekf {
   static constexpr int kSensors = static_cast<int>(EstimatorSensor::kCount);
 
   void ingest(const EstimatorInput& in);
+  // A sample is taken unless invalid or older than the filter's time (each counted).
+  bool admit(bool valid, std::int64_t utime);
+  // Buffered for fusion once initialised; a full ring counts the sample lost.
+  template <typename RingT, typename Entry>
+  void keep(RingT& ring, const Entry& e) {
+    if (initialised_ && !ring.push(e)) ++health_.buffer_overflows;
+  }
   void check_frozen(Monitor& m, const Eigen::Vector3d& v);
   void try_initialise();
   void process_events(std::int64_t t_fusion);
