@@ -268,6 +268,7 @@ void Ekf::clamp_covariance() {
       P_.row(i) *= s;
       P_.col(i) *= s;
       health_.covariance_bound_exceeded = true;
+      if ((i >= kIdxTh && i < kIdxTh + 3) || (i >= kIdxV && i < kIdxV + 3)) nav_at_clamp_ = true;
     }
   }
 }
@@ -606,6 +607,7 @@ void Ekf::publish(std::int64_t t_us) {
 void Ekf::step(const EstimatorInput& in) {
   health_.rejected_bits = 0;
   health_.covariance_bound_exceeded = false;
+  nav_at_clamp_ = false;
   ingest(in);
   if (!initialised_) {
     try_initialise();
@@ -648,11 +650,14 @@ void Ekf::step(const EstimatorInput& in) {
   health_.nis_high = nis_high;
   health_.healthy = initialised_ && finite && !health_.covariance_bound_exceeded && !nis_high;
 
-  // A filter gone wrong (a variance at its bound, or a step undone) stays wrong: the supervisor
-  // brings the vehicle up on its pressure sensor, and afloat, with a fix of the last seconds (or
-  // none ever: a tank), the filter starts again from its newest samples as at switch-on. Its counts
-  // are kept; its current, learnt again at the surface, is lost.
-  const bool diverged = health_.covariance_bound_exceeded || !finite;
+  // A filter gone wrong stays wrong: a step undone as non-finite, or the attitude or velocity
+  // variance at its clamp while the gyro and accelerometer are in (they observe both at all
+  // times; without an IMU, as in a log replay, a long gap in the attitude samples reaches the
+  // clamp honestly). The supervisor brings the vehicle up on its pressure sensor, and afloat, with
+  // a fix of the last seconds (or none ever: a tank), the filter starts again from its newest
+  // samples as at switch-on. Its counts are kept; its current, learnt again at the surface, is lost.
+  const bool imu_in = !mon(EstimatorSensor::kGyro).faulty() && !mon(EstimatorSensor::kAccel).faulty();
+  const bool diverged = !finite || (nav_at_clamp_ && imu_in);
   if (!diverged) {
     diverged_since_ = -1;
   } else if (diverged_since_ < 0) {

@@ -140,6 +140,7 @@ class Ekf {
   Covariance P_ = Covariance::Identity();
   std::int64_t t_ = 0;
   std::int64_t diverged_since_ = -1;  // utime the filter went wrong (Ekf::step), -1: it is not
+  bool nav_at_clamp_ = false;         // this step: an attitude or velocity variance at its clamp
   Eigen::Vector3d gyro_held_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_held_ = Eigen::Vector3d::Zero();  // the last specific force (the stall's inertial input)
   bool accel_held_valid_ = false;
