@@ -14,8 +14,6 @@ namespace {
 constexpr std::uint32_t bit(EstimatorSensor s) { return 1u << static_cast<int>(s); }
 constexpr std::size_t idx(EstimatorSensor s) { return static_cast<std::size_t>(s); }
 std::int64_t to_us(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
-// s: a GPS fix this recent is where the vehicle is now (a re-initialisation takes it).
-constexpr double kFreshFix = 5.0;
 bool valid_sigma(const Eigen::Vector3d& sigma) { return sigma.minCoeff() > 0.0 && sigma.allFinite(); }
 
 const EstimatorConfig& validated(const EstimatorConfig& c) {
@@ -127,8 +125,8 @@ void Ekf::ingest(const EstimatorInput& in) {
     if (have_act_ && am.utime > act_utime_) {
       const double dt = (am.utime - act_utime_) * 1e-6;
       a.r_p1_dot = (am.r_p1 - act_.r_p1) / dt;
-      // Still: below 0.1 mm/s of moving mass and 0.1 g/s of ballast (a noisy reading stays "moving").
-      a.moving = std::abs(a.r_p1_dot) > 1e-4 || std::abs(am.m_b - act_.m_b) / dt > 1e-4;
+      a.moving = std::abs(a.r_p1_dot) > cfg_.still_moving_mass_rate ||
+                 std::abs(am.m_b - act_.m_b) / dt > cfg_.still_ballast_rate;
     }
     act_ = a;
     act_utime_ = am.utime;
@@ -664,7 +662,7 @@ void Ekf::step(const EstimatorInput& in) {
     diverged_since_ = in.utime;
   }
   const bool afloat = have_pressure_ && cfg_.depth_from_pressure(first_pressure_.pressure) < cfg_.surface_depth;
-  const bool fix_fresh = !have_gps_ || in.utime - first_gps_.utime <= to_us(kFreshFix);
+  const bool fix_fresh = !have_gps_ || in.utime - first_gps_.utime <= to_us(cfg_.reinit_fix_age);
   if (diverged_since_ >= 0 && in.utime - diverged_since_ > to_us(cfg_.reinit_after) && afloat && fix_fresh) {
     initialised_ = false;  // if the newest samples cannot start it now, the next steps try again
     try_initialise();

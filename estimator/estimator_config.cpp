@@ -35,6 +35,8 @@ void EstimatorConfig::validate() const {
           "process_model", "must be glider_model or kinematic");
   positive(steady_velocity_process_noise, "steady_velocity_process_noise");
   non_negative(maneuver_hold, "maneuver_hold");
+  positive(still_moving_mass_rate, "still_moving_mass_rate");
+  positive(still_ballast_rate, "still_ballast_rate");
   positive(surface_velocity_process_noise, "surface_velocity_process_noise");
   positive(stall_velocity_process_noise, "stall_velocity_process_noise");
   positive(inertial_velocity_noise, "inertial_velocity_noise");
@@ -66,6 +68,7 @@ void EstimatorConfig::validate() const {
   positive(depth_reset_after, "depth_reset_after");
   positive(gps_reset_after, "gps_reset_after");
   positive(reinit_after, "reinit_after");
+  positive(reinit_fix_age, "reinit_fix_age");
   positive(nis_time_constant, "nis_time_constant");
   require(std::isfinite(nis_high_ratio) && nis_high_ratio > 1.0, "nis_high_ratio", "must be > 1");
   require(std::isfinite(declination) && std::abs(declination) <= M_PI, "declination", "must be in [-pi, pi] rad");
@@ -198,6 +201,8 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"velocity_process_noise", {&c.velocity_process_noise, 1e-7, 10.0}},
       {"steady_velocity_process_noise", {&c.steady_velocity_process_noise, 1e-7, 10.0}},
       {"maneuver_hold", {&c.maneuver_hold, 0.0, 3600.0}},
+      {"still_moving_mass_rate", {&c.still_moving_mass_rate, 1e-7, 1.0}},
+      {"still_ballast_rate", {&c.still_ballast_rate, 1e-7, 1.0}},
       {"surface_velocity_process_noise", {&c.surface_velocity_process_noise, 1e-7, 10.0}},
       {"surface_depth", {&c.surface_depth, 0.0, 9.99}},
       {"stall_velocity_process_noise", {&c.stall_velocity_process_noise, 1e-7, 10.0}},
@@ -228,6 +233,7 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"depth_reset_after", {&c.depth_reset_after, 0.1, 3600.0}},
       {"gps_reset_after", {&c.gps_reset_after, 1.0, 86400.0}},
       {"reinit_after", {&c.reinit_after, 1.0, 86400.0}},
+      {"reinit_fix_age", {&c.reinit_fix_age, 0.1, 3600.0}},
       {"nis_time_constant", {&c.nis_time_constant, 0.1, 3600.0}},
       {"nis_high_ratio", {&c.nis_high_ratio, 1.0001, 1000.0}},
       {"declination", {&c.declination, -M_PI, M_PI}},

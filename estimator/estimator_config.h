@@ -43,6 +43,10 @@ struct EstimatorConfig {
   // less: no moving-mass acceleration (the filter takes it as zero), no pump transient.
   double steady_velocity_process_noise = 5.0e-4;  // m/s^2/sqrt(Hz)
   double maneuver_hold = 30.0;                     // s
+  // Still: the moving mass slower than this and the ballast pumped slower than that between two
+  // actuator readings (a reading noisier than these stays "moving", the safe side).
+  double still_moving_mass_rate = 1.0e-4;          // m/s
+  double still_ballast_rate = 1.0e-4;              // kg/s
   // At the surface (estimated depth < surface_depth) the model's forces hang on the submerged
   // fraction of the hull, which a few mm of depth error change by newtons, and the model there is
   // a simplification (heave-damping stand-in, added mass kept at its submerged value): more
@@ -111,6 +115,8 @@ struct EstimatorConfig {
   // A variance at its bound or a step undone (non-finite) this long: the filter has gone wrong,
   // and once afloat (by the pressure) with a fresh fix it starts again from its sensors.
   double reinit_after = 60.0;        // s
+  // ... with a GPS fix at most this old (it is where the vehicle is now; no GPS ever: a tank).
+  double reinit_fix_age = 5.0;       // s
   // Health: NIS / dof averaged (time constant nis_time_constant) above nis_high_ratio: unhealthy.
   double nis_time_constant = 30.0;   // s
   double nis_high_ratio = 4.0;

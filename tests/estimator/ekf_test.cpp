@@ -254,6 +254,13 @@ TEST(EstimatorConfig, RefusesUnknownDuplicateAndOutOfRangeKeysWithFileAndLine) {
   EXPECT_NE(parse_error("gps_reset_after: 0.5\n").find("est.yaml:1: gps_reset_after: 0.5 out of range"), std::string::npos);
   EXPECT_EQ(parse_estimator_config(YAML::Load("gps_reset_after: 600\n"), "est.yaml").gps_reset_after, 600.0);
   EXPECT_NE(parse_error("reinit_after: 0\n").find("est.yaml:1: reinit_after: 0 out of range"), std::string::npos);
+  EXPECT_NE(parse_error("reinit_fix_age: 0\n").find("est.yaml:1: reinit_fix_age: 0 out of range"), std::string::npos);
+  EXPECT_EQ(parse_estimator_config(YAML::Load("reinit_fix_age: 30\n"), "est.yaml").reinit_fix_age, 30.0);
+  EXPECT_NE(parse_error("still_moving_mass_rate: 2\n").find("est.yaml:1: still_moving_mass_rate: 2 out of range"),
+            std::string::npos);
+  EXPECT_NE(parse_error("still_ballast_rate: -1\n").find("est.yaml:1: still_ballast_rate: -1 out of range"),
+            std::string::npos);
+  EXPECT_EQ(parse_estimator_config(YAML::Load("still_ballast_rate: 1e-3\n"), "est.yaml").still_ballast_rate, 1e-3);
   EXPECT_FALSE(parse_estimator_config(YAML::Load("stall_inertial: false\n"), "est.yaml").stall_inertial);
   EXPECT_TRUE(EstimatorConfig{}.stall_inertial);
 }
