@@ -631,6 +631,37 @@ double Plant::net_buoyancy() const {
          displaced_mass_;
 }
 
+bool Plant::set_floating_at_rest(double psi) {
+  const MassProperties mp = mass_properties(state_.r_p, state_.m_b);
+  const double weight = params_.m_h + mp.m_s;  // m_net = 0: the buoyancy carries it
+  const double D = params_.hull_diameter;
+  auto buoyancy = [&](double z) {  // m_buoy of body_accelerations, kg
+    return displaced_mass_ * env_.density(z) / params_.nominal_density * env_.submerged_fraction(z, D);
+  };
+  // The submerged fraction rises with the CB depth from 0 (at -D/2) to 1 (at D/2).
+  double lo = -0.5 * D, hi = 0.5 * D;
+  if (!std::isfinite(psi) || buoyancy(hi) < weight) return false;  // heavy even fully submerged
+  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (buoyancy(mid) < weight ? lo : hi) = mid;
+  }
+  const double z = 0.5 * (lo + hi);
+  // Moment at rest: (c + k void) x g R^T k = 0, k the released weight's lost buoyancy factor.
+  const double k = env_.density(z) / params_.nominal_density * env_.submerged_fraction(z, D);
+  const Eigen::Vector3d c = mp.c + (drop_weight_released_ ? k : 0.0) * void_moment_;
+  if (!(c.z() > 0.0)) return false;  // no mass moment below the CB: no stable attitude
+  // g R^T k along c: (-sin theta, sin phi cos theta, cos phi cos theta) = c / |c|.
+  const Eigen::Vector3d u = c.normalized();
+  State s = state_;
+  s.attitude = quaternion_from_euler(std::atan2(u.y(), u.z()), std::asin(std::clamp(-u.x(), -1.0, 1.0)), psi);
+  s.position.z() = z;
+  s.v = s.attitude.toRotationMatrix().transpose() * env_.current(z);
+  s.omega.setZero();
+  s.r_p_dot.setZero();
+  set_state(s);
+  return true;
+}
+
 void Plant::set_fixed_masses(bool released) {
   // A released drop weight is the hull minus a point mass: a point mass of -m_d at r_d added to the
   // fixed trim mass (every point-mass term is linear in the mass), and its volume's buoyancy gone.

@@ -145,6 +145,15 @@ class Plant {
   // weight's mass and displaced water.
   double net_buoyancy() const;
 
+  // The static floating equilibrium of state() at heading psi (rad), its mechanisms where they
+  // are: the centre of mass below the CB (c x g R^T k = 0, eq. 11 at rest), the CB at the depth
+  // where the submerged fraction carries the weight, drifting with the water (v = R^T V_c,
+  // omega = 0, mechanisms still). False, state untouched, when the vehicle is heavy (it sinks: no
+  // float) or its mass moment is zero or above the CB (no stable attitude). A glider is put in
+  // the water in surface trim and floats so before its mission: a start from rest at another
+  // attitude settles through a creep that quadratic drag damps only as 1/t (docs/runtime.md).
+  bool set_floating_at_rest(double psi);
+
   // Releases the drop weight (VehicleParams::drop_weight): its mass, first moment and inertia leave
   // the vehicle, and the buoyancy of its volume (which acted at its position). The state is
   // unchanged (the weight carries its own momentum away). Returns false, doing nothing, when the

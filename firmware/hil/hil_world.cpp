@@ -44,8 +44,14 @@ drivers::Ms5837EmulatorConfig ms_config(std::uint64_t seed) {
   return c;
 }
 
-drivers::SimActuatorNodesConfig nodes_config(const model::VehicleParams& v) {
+// afloat: the mechanisms start in surface trim (moving mass aft, pump empty), as a glider is put
+// in the water; otherwise where the node emulators start by default.
+drivers::SimActuatorNodesConfig nodes_config(const model::VehicleParams& v, bool afloat) {
   drivers::SimActuatorNodesConfig c;
+  if (afloat) {
+    c.moving_mass.initial_position = v.moving_mass.r_p1_min;
+    c.ballast_pump.initial_position = v.pump.m_b_min / v.nominal_density;
+  }
   drivers::apply_limits(actuator_limits_from_vehicle(v), c);
   // The emulated pump follows the vehicle file's pump curve: the rate falls linearly with depth to
   // rate_at_max_depth at max_depth (model/vehicle_params.h, BallastPump), and the motor may draw
@@ -80,7 +86,7 @@ HilWorld::HilWorld(drivers::Clock& clock, const model::VehicleParams& vehicle, c
       i2c_(clock, drivers::I2cLatencyProfile::for_bridge(drivers::I2cBridge::kCp2112), config.hil.seed),
       icm_(icm_config(config.hil.seed)),
       ms_(ms_config(config.hil.seed)),
-      nodes_(clock, nodes_config(vehicle)),
+      nodes_(clock, nodes_config(vehicle, config.hil.start_depth <= 0.0)),
       ballast_density_(vehicle.nominal_density),
       dt_(config.hil.plant_dt_s),
       t_us_(clock.now_us()),
@@ -89,8 +95,10 @@ HilWorld::HilWorld(drivers::Clock& clock, const model::VehicleParams& vehicle, c
       rng_(config.hil.seed * 7919 + 3) {
   i2c_.attach(static_cast<std::uint8_t>(config.sensors.imu_address), icm_);
   i2c_.attach(static_cast<std::uint8_t>(config.sensors.pressure_address), ms_);
-  // Start floating level at the surface (or at the configured depth), the mechanisms where the
-  // emulated nodes start.
+  // At the surface: floating at rest in surface trim, drifting with the water, as a glider is
+  // put in the water before its mission (a hull started level from rest rocks and creeps for
+  // many minutes, and the GPS wait would learn that creep as current). At a configured depth:
+  // level and at rest there, the mechanisms where the emulated nodes start.
   model::State s;
   s.position = Eigen::Vector3d(0.0, 0.0, config.hil.start_depth);
   const drivers::ActuatorTruthState a = nodes_.truth();
@@ -98,6 +106,7 @@ HilWorld::HilWorld(drivers::Clock& clock, const model::VehicleParams& vehicle, c
   s.m_b = a.V_b * ballast_density_;
   s.delta_r = a.delta_r;
   plant_.set_state(s);
+  if (config.hil.start_depth <= 0.0) plant_.set_floating_at_rest(0.0);  // (a heavy trim has none: as set)
   plant_.set_time(0.0);
   feed_sensors();
 }

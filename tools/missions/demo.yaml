@@ -1,8 +1,9 @@
-# HIL demo for newcomers (tools/glider hil): starts at once, three yos between 3 and 30 m heading
-# east, then one surfacing; about 20 min simulated. UPPGlider. Format: docs/controller.md.
+# HIL demo for newcomers (tools/glider hil): starts by itself, floats for 300 s of GPS fixes (the
+# estimator learns the drift there), then three yos between 3 and 30 m heading east and one
+# surfacing; about 23 min simulated. UPPGlider. Format: docs/controller.md.
 name: demo
 autostart: true
-surfacing: {depth: 1.0, gps_fix_timeout: 60, interval: 30}
+surfacing: {depth: 1.0, gps_fix_timeout: 60, interval: 30, first_dive_gps_time: 300}
 abort:
   max_depth: 40
   max_dive_time: 1500
