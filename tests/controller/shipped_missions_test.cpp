@@ -1,6 +1,7 @@
 // The shipped missions fly as their files say: the HIL demo starts by itself (autostart), floats
-// for its GPS wait, flies three yos to ~30 m and surfaces inside 30 min simulated; the surface test waits for the GPS fix
-// and its surface interval between legs; the Section 5 pattern turns onto each leg's heading.
+// for its GPS wait, flies three yos to ~30 m and surfaces inside 30 min simulated; the surface
+// test waits for the GPS fix and its surface interval between legs; the Section 5 pattern turns
+// onto each leg's heading.
 #include <cmath>
 #include <cstdio>
 
