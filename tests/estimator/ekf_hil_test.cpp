@@ -78,6 +78,8 @@ void mission_surfacing(const std::string& mission, const model::VehicleParams& p
   // GLIDER_YOS=n flies n yos (e.g. 1 to study the first surfacing alone).
   if (const char* e = std::getenv("GLIDER_PREROLL")) fc.preroll = std::atof(e);
   if (const char* e = std::getenv("GLIDER_YOS")) fc.yos = std::atoi(e);
+  // GLIDER_AFLOAT=1: the hull starts floating at rest in surface trim (FlightConfig::start_afloat).
+  if (const char* e = std::getenv("GLIDER_AFLOAT")) fc.start_afloat = std::string(e) == "1";
 }
 
 // first_bound: the first surfacing's error bound in % of the distance run (< 0: not asserted).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <random>
+#include <stdexcept>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -42,6 +43,11 @@ struct FlightConfig {
   // the settling of a hull dropped at z = 0.05 m (whose slow creep through the water, decaying as
   // 1/t under quadratic drag, the rest fusion would book as current). 0: start at z = 0.05 m.
   double preroll = 0.0;
+  // true: the hull starts floating at rest in its surface (climb) trim, drifting with the water
+  // (model::Plant::set_floating_at_rest), as the runtime's HIL starts; false (the CI harness):
+  // dropped level at z = 0.05 m at rest in the water, where it settles and creeps. Afloat, ROGUE
+  // floats 68 deg nose up and its first dive sinks stalled (docs/estimator.md, "First surfacing").
+  bool start_afloat = false;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
   double psi0 = 20.0 * kDeg;         // initial heading
@@ -77,6 +83,7 @@ class SawtoothFlight {
     // At rest in the water (drifting with it).
     s.v = c.carry_current ? Eigen::Vector3d::Zero() : Eigen::Vector3d(s.attitude.toRotationMatrix().transpose() * c.current);
     plant_.set_state(s);
+    if (c.start_afloat && !plant_.set_floating_at_rest(c.psi0)) throw std::runtime_error("the climb trim does not float");
     if (c.preroll > 0.0) {
       model::Plant settle = plant_;
       for (double t = 0.0; t < c.preroll; t += c.plant_dt) settle.step(c.plant_dt, commands());
