@@ -118,6 +118,7 @@ Plant::Plant(const VehicleParams& params, const Environment& env, const Integrat
   M_diag_ = M_.diagonal();
   Mf_diag_ = Eigen::Vector3d(-a.X_udot, -a.Y_vdot, -a.Z_wdot);
   I_b_ = point_inertia(params_.r_b);
+  surface_pitch_arm2_ = params_.hull_length * params_.hull_length / 12.0;
   set_fixed_masses(false);
   if (!(params_.nominal_density > 0.0) || !(params_.displaced_mass > 0.0) || !(params_.hull_diameter > 0.0))
     throw std::invalid_argument("Plant: displaced_mass, nominal_density and hull_diameter must be > 0");
@@ -278,10 +279,17 @@ void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const 
     T += h.moment;
   }
   if (env_.free_surface() && frac > 0.0 && frac < 1.0) {
-    // Wave-radiation stand-in: damps the vertical (NED) velocity while the hull crosses the surface.
-    const double z_dot = R.row(2).dot(v);
+    // Wave-radiation stand-in: damps the vertical (NED) velocity of the hull's sections while it
+    // crosses the surface, spread evenly over its length L about the CB. A section at body x sinks
+    // at k.(v + omega x x e1) (k = R^T e3): the force is -c k (k.v), and the moment, from the ends
+    // moving through the surface as the hull pitches, -(c L^2 / 12) (e1 x k) (k.(omega x e1)),
+    // dissipative (k.(omega x e1) = omega.(e1 x k)). Without it the model has no pitch damping at
+    // rest (its rate damping goes as V^2) and a floating hull rocks for good.
+    const Eigen::Vector3d k = R.row(2).transpose();
     const double c = env_.surface_heave_damping() * 4.0 * frac * (1.0 - frac);
-    F += R.row(2).transpose() * (-c * z_dot);
+    F += k * (-c * k.dot(v));
+    const Eigen::Vector3d e1k = Eigen::Vector3d::UnitX().cross(k);
+    T += e1k * (-c * surface_pitch_arm2_ * e1k.dot(w));
   }
   solve_mass_matrix(mp, F, T, v_dot, omega_dot);
 }
@@ -517,7 +525,10 @@ double Plant::fastest_mode(double V) const {
                     (std::abs(k.K_beta) + std::abs(k.K_D0)) * V1 * Ainv(1, 1),
                     (std::abs(k.K_alpha) + std::abs(k.K_D0)) * V1 * Ainv(2, 2)});
   }
-  if (env_.free_surface()) lam = std::max(lam, env_.surface_heave_damping() * Ainv(2, 2));
+  if (env_.free_surface()) {
+    lam = std::max({lam, env_.surface_heave_damping() * Ainv(2, 2),
+                    env_.surface_heave_damping() * surface_pitch_arm2_ * std::max(Ainv(4, 4), Ainv(5, 5))});
+  }
   const auto& mm = params_.moving_mass;
   lam = std::max({lam, 1.0 / mm.velocity_time_constant, mm.position_gain, params_.pump.gain, params_.rudder.gain});
   return lam;

@@ -22,7 +22,8 @@
 // multiplied by the submerged fraction of the hull (Environment::submerged_fraction at the CB
 // depth) and by rho(z) / nominal_density; the added
 // mass is kept at its submerged value (a simplification at the surface). While the hull crosses
-// the surface a heave damping (Environment::set_surface_heave_damping) stands in for wave radiation.
+// the surface a heave damping (Environment::set_surface_heave_damping) stands in for wave radiation,
+// spread over the hull's length: it damps the pitching of a floating hull too.
 // In a current the rigid-body terms above keep the inertial v (they are Galilean-invariant) and
 // the fluid's (added-mass) terms take the velocity through the water v_rel = v - v_c, v_c = R^T V_c
 // (Fossen 2011, ch. 10, relative-velocity form): M v in P becomes m_h v + M_f v_rel, F gains
@@ -199,6 +200,7 @@ class Plant {
   double m_fixed_ = 0.0;      // m_w (- m_d released), kg
   double displaced_mass_ = 0.0;  // displaced_mass (- rho_nominal V_d released), kg
   Eigen::Vector3d void_moment_ = Eigen::Vector3d::Zero();  // rho_nominal V_d r_d once released, kg m
+  double surface_pitch_arm2_ = 0.0;  // L^2 / 12: the surface damping's moment arm squared, m^2
   bool drop_weight_released_ = false;
   State state_;
   double t_ = 0.0;

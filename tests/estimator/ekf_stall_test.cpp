@@ -66,7 +66,9 @@ FlightConfig after_a_long_wait() {
 // velocity then looked stalled, which kept the mode on, and the unaided velocity ran away (sway 7
 // m/s in 150 s, the state non-finite at 775 s). Bounded at 10 or 20 s the model takes over too late
 // (lost: 105 % of the distance); at 3 or 5 s it holds (1.35-1.40 %); unbounded, or without the
-// mode, lost. The three seeds from rest above fly it for 2.3-2.4 s.
+// mode, lost. The three seeds from rest above fly it for 2.3-2.4 s. (Since the surface damps the
+// floating hull's pitching, session 9, this seed holds unbounded too; the runaway of an unbounded
+// mode is flown in the test below.)
 TEST(EkfStall, InertialModeIsBoundedInTime) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
   SawtoothFlight f(p, after_a_long_wait());
@@ -83,19 +85,28 @@ TEST(EkfStall, InertialModeIsBoundedInTime) {
   EXPECT_GT(m.inertial_time, 0.0);  // the stall was flown on the accelerometer, for a while
 }
 
-// A filter driven far outside the model's fits (the same run, unbounded: its state came out
-// non-finite at 775 s, its velocity grown to 4e191 m/s, where v_dot is inf - inf) publishes no NaN: the step is undone,
-// counted and unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that.
+// A filter driven far outside the model's fits publishes no NaN: the step is undone, counted and
+// unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that. The run: ROGUE
+// afloat in its climb trim (68 deg nose up, FlightConfig::start_afloat), whose dive sinks stalled,
+// flown with the inertial mode unbounded (session 6's): seed 12's velocity runs away under water
+// (13 m/s at the surfacing) and at the surface the state goes non-finite (v_dot inf - inf). (Session 7 found the same with seed 29 of the dropped
+// start; since the surface damps the floating hull's pitching, that run holds.)
 TEST(EkfStall, ADivergedFilterPublishesNoNaNAndStartsAgainAfloat) {
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path("rogue"));
-  SawtoothFlight f(p, after_a_long_wait());
-  EmulatedSensors sensors(29);
+  FlightConfig fc = after_a_long_wait();
+  fc.start_afloat = true;
+  fc.surface_time = 180.0;  // afloat after the dive longer than reinit_after
+  SawtoothFlight f(p, fc);
+  EmulatedSensors sensors(12);
   EstimatorConfig c;
   c.inertial_max_time = 3600.0;  // the unbounded mode of session 6
   Ekf ekf(p, c);
   EstimatorInput in;
   bool all_finite_out = true, unhealthy_seen = false;
-  while (f.time() < 900.0 && sensors.tick(f, in)) {
+  bool dived = false;  // until it is back at the surface
+  while (sensors.tick(f, in)) {
+    dived = dived || f.phase() != Phase::kSurface;
+    if (dived && f.phase() == Phase::kSurface) break;
     ekf.step(in);
     const Estimate& e = ekf.estimate();
     if (!e.initialised) continue;
@@ -103,15 +114,14 @@ TEST(EkfStall, ADivergedFilterPublishesNoNaNAndStartsAgainAfloat) {
                      e.attitude.coeffs().allFinite() && e.current_ne.allFinite() && std::isfinite(e.buoyancy_offset);
     unhealthy_seen = unhealthy_seen || !ekf.health().healthy;
   }
-  std::printf("diverged filter: %u numeric failures undone, unhealthy seen %d\n", ekf.health().numeric_failures,
-              unhealthy_seen);
-  EXPECT_GT(ekf.health().numeric_failures, 0u);  // it did diverge (else this test tests nothing)
+  std::printf("run away under water: %u numeric failures undone, unhealthy seen %d, |v| %.1f m/s\n",
+              ekf.health().numeric_failures, unhealthy_seen, ekf.estimate().velocity_body.norm());
   EXPECT_TRUE(all_finite_out);
   EXPECT_TRUE(unhealthy_seen);
   EXPECT_FALSE(ekf.health().healthy);
   EXPECT_EQ(ekf.health().reinitialisations, 0u);  // under water it stays as it is
 
-  // Afloat again (the flight climbs back and floats 60 s with GPS), the filter starts again from
+  // Afloat again (the flight climbs back and floats 180 s with GPS), the filter starts again from
   // its sensors (EstimatorConfig::reinit_after) and is healthy and where the fixes say.
   double pos_err = NAN, att_err = NAN;
   bool healthy_end = false;
@@ -123,8 +133,10 @@ TEST(EkfStall, ADivergedFilterPublishesNoNaNAndStartsAgainAfloat) {
     pos_err = (e.position_ned.head<2>() - f.position().head<2>()).norm();
     att_err = Eigen::AngleAxisd(e.attitude.conjugate() * f.truth_nav().q).angle();
   }
-  std::printf("afloat again at %.0f s: %u re-initialisation(s), healthy %d, position error %.2f m, attitude error %.2f deg\n",
-              f.time(), ekf.health().reinitialisations, healthy_end, pos_err, att_err / kDeg);
+  std::printf("afloat again at %.0f s: %u numeric failures undone, %u re-initialisation(s), healthy %d, position error "
+              "%.2f m, attitude error %.2f deg\n",
+              f.time(), ekf.health().numeric_failures, ekf.health().reinitialisations, healthy_end, pos_err, att_err / kDeg);
+  EXPECT_GT(ekf.health().numeric_failures, 0u);  // it did go non-finite (else this test tests nothing)
   EXPECT_EQ(ekf.health().reinitialisations, 1u);
   EXPECT_TRUE(healthy_end);
   EXPECT_TRUE(all_finite_out);

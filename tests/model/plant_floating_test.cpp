@@ -3,7 +3,7 @@
 // water). Laws checked, on both shipped vehicles:
 //   - it is an equilibrium: the state derivative vanishes;
 //   - it holds: an hour from it the hull is where the water took it and still in the water;
-//   - it is stable: tipped, the hull rocks about it and no further;
+//   - it is stable and damped: tipped, the hull comes back to it, its pitching never growing;
 //   - a heavy vehicle has no float (refused, state untouched).
 #include <algorithm>
 #include <cmath>
@@ -75,25 +75,31 @@ TEST_P(Floating, IsAStableEquilibriumThatHolds) {
   EXPECT_LT(through_water_speed(held), 1e-9);
   EXPECT_LT(held.state().attitude.angularDistance(eq.attitude), 1e-9);
 
-  // Stable: tipped 2 deg nose up it rocks about the float, no further (the model has no pitch
-  // damping at rest: its rate damping goes as V^2 and the surface stand-in damps heave only).
+  // Stable and damped: tipped 2 deg nose up, it comes back (the surface's damping, spread along
+  // the hull, dissipates the pitching: the largest excursion of each minute never grows), and rests
+  // at the float again.
   State tipped = eq;
   tipped.attitude = quaternion_from_euler(e.x(), e.y() + 2.0 * kDeg, e.z());
   Plant rock(p, sea(), settings());
   rock.set_state(tipped);
-  double lo = 1e9, hi = -1e9, sum = 0.0;
-  const int n = 60000;
-  for (int i = 0; i < n; ++i) {
+  double previous = 2.0 * kDeg + 1e-12, window = 0.0, creep_half_way = 0.0;
+  for (int i = 1; i <= 60000; ++i) {
     ASSERT_EQ(rock.step(0.01, testing::hold(eq)), StepStatus::kOk);
-    const double theta = euler_from_quaternion(rock.state().attitude).y();
-    lo = std::min(lo, theta);
-    hi = std::max(hi, theta);
-    sum += theta;
+    if (i == 30000) creep_half_way = through_water_speed(rock);
+    window = std::max(window, std::abs(euler_from_quaternion(rock.state().attitude).y() - e.y()));
+    if (i % 6000 == 0) {
+      EXPECT_LE(window, previous) << "the pitching grew in the minute to " << i / 100 << " s";
+      previous = window;
+      window = 0.0;
+    }
   }
-  std::printf("  tipped 2 deg: pitch %.3f..%.3f deg over 600 s, mean %.3f\n", lo / kDeg, hi / kDeg, sum / n / kDeg);
-  EXPECT_GT(lo, e.y() - 2.2 * kDeg);
-  EXPECT_LT(hi, e.y() + 2.2 * kDeg);
-  EXPECT_NEAR(sum / n, e.y(), 0.3 * kDeg);
+  const double left = euler_from_quaternion(rock.state().attitude).y() - e.y();
+  // The rocking leaves a creep through the water (~1 mm/s), which the quadratic drag takes down
+  // only slowly (as 1/t, time constant ~1 h at that speed).
+  std::printf("  tipped 2 deg: %.5f deg off the float after 600 s, creep %.2e m/s (%.2e at 300 s)\n", left / kDeg,
+              through_water_speed(rock), creep_half_way);
+  EXPECT_LT(std::abs(left), 0.01 * kDeg);
+  EXPECT_LT(through_water_speed(rock), creep_half_way);
 }
 
 TEST_P(Floating, HeavyVehicleHasNoFloat) {
