@@ -5,8 +5,6 @@
 #include <sstream>
 
 namespace glider::firmware {
-namespace {
-}  // namespace
 
 void HilSummary::add(const TickRecord& r) {
   t_ = static_cast<double>(r.in.utime) * 1e-6;
