@@ -84,8 +84,15 @@ def estimate_track(log):
     else:
         return None
     vel = log.field(c, "velocity_body")
-    return Track("estimate", pose(log.t(c), log.field(c, "position_ned"), euler, u=vel[:, 0], v=vel[:, 1],
-                                  w=vel[:, 2], cov=covariance(log, c)), ESTIMATE_STYLE)
+    d = pose(log.t(c), log.field(c, "position_ned"), euler, u=vel[:, 0], v=vel[:, 1], w=vel[:, 2],
+             cov=covariance(log, c))
+    # Before the filter has initialised it publishes zeros, its covariance too (an initialised one
+    # has every variance above min_sigma^2): those are left out.
+    cov = d["cov"]
+    if cov.shape[1] > 0:
+        keep = np.any(np.nan_to_num(cov) != 0.0, axis=1)
+        d = {k: v[keep] for k, v in d.items()}
+    return Track("estimate", d, ESTIMATE_STYLE)
 
 
 def sensor_tracks(log):
