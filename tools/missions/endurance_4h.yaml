@@ -1,10 +1,11 @@
 # Four hours of yos to 100 m with surfacings: the runtime's lockstep endurance run (issue 14,
 # acceptance; docs/runtime.md). UPPGlider (rated 100 m). Three legs of four yos between 5 and 95 m
 # (about 1150 s a yo at 0.17 m/s vertical), each followed by a surfacing with a GPS fix, then a
-# fourth leg of yos until the 4 h mark. Format: docs/controller.md.
+# fourth leg of yos until the 4 h mark. It floats for 300 s of GPS fixes first, as a real glider
+# does, so that the estimator learns the drift. Format: docs/controller.md.
 name: endurance_4h
 autostart: true
-surfacing: {depth: 1.0, gps_fix_timeout: 120, interval: 60}
+surfacing: {depth: 1.0, gps_fix_timeout: 120, interval: 60, first_dive_gps_time: 300}
 abort:
   max_depth: 100
   max_dive_time: 6000       # s submerged between surfacings (4 yos ~ 4600 s)
