@@ -224,14 +224,18 @@ Eigen::Matrix<double, 6, 6> Plant::mass_matrix(const State& s) const {
   return A;
 }
 
+double Plant::buoyancy_scale(double z) const {
+  return env_.density(z) / params_.nominal_density * env_.submerged_fraction(z, params_.hull_diameter);
+}
+
 void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,
                                Eigen::Vector3d& v_dot, Eigen::Vector3d& omega_dot) const {
   const MassProperties mp = mass_properties(s.r_p, s.m_b);
   const double z = s.depth;
   const Eigen::Vector3d g_b = env_.gravity() * R.row(2).transpose();  // g R^T k
   const double frac = env_.submerged_fraction(z, params_.hull_diameter);
-  const double rho_ratio = env_.density(z) / params_.nominal_density;
-  const double m_buoy = displaced_mass_ * rho_ratio * frac;
+  const double scale = buoyancy_scale(z);
+  const double m_buoy = displaced_mass_ * scale;
   const auto& v = s.v;
   const auto& w = s.omega;
   const Eigen::Vector3d Mv = M_diag_.cwiseProduct(v);
@@ -270,11 +274,11 @@ void Plant::body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const 
 
   // A released drop weight's volume no longer displaces water: its buoyancy (taken out of m_buoy)
   // acted at its position, so the remaining buoyancy has a moment about the CB.
-  if (drop_weight_released_) T += (rho_ratio * frac) * void_moment_.cross(g_b);
+  if (drop_weight_released_) T += scale * void_moment_.cross(g_b);
 
   if (switches_.hydrodynamics && frac > 0.0) {
     const Wrench h =
-        plant_hydro_wrench(v_rel, w, s.delta_r, params_.hydro, params_.added_mass, rho_ratio * frac, frac);
+        plant_hydro_wrench(v_rel, w, s.delta_r, params_.hydro, params_.added_mass, scale, frac);
     F += h.force;
     T += h.moment;
   }
@@ -646,9 +650,7 @@ bool Plant::set_floating_at_rest(double psi) {
   const MassProperties mp = mass_properties(state_.r_p, state_.m_b);
   const double weight = params_.m_h + mp.m_s;  // m_net = 0: the buoyancy carries it
   const double D = params_.hull_diameter;
-  auto buoyancy = [&](double z) {  // m_buoy of body_accelerations, kg
-    return displaced_mass_ * env_.density(z) / params_.nominal_density * env_.submerged_fraction(z, D);
-  };
+  auto buoyancy = [&](double z) { return displaced_mass_ * buoyancy_scale(z); };  // kg
   // The submerged fraction rises with the CB depth from 0 (at -D/2) to 1 (at D/2).
   double lo = -0.5 * D, hi = 0.5 * D;
   if (!std::isfinite(psi) || buoyancy(hi) < weight) return false;  // heavy even fully submerged
@@ -657,9 +659,8 @@ bool Plant::set_floating_at_rest(double psi) {
     (buoyancy(mid) < weight ? lo : hi) = mid;
   }
   const double z = 0.5 * (lo + hi);
-  // Moment at rest: (c + k void) x g R^T k = 0, k the released weight's lost buoyancy factor.
-  const double k = env_.density(z) / params_.nominal_density * env_.submerged_fraction(z, D);
-  const Eigen::Vector3d c = mp.c + (drop_weight_released_ ? k : 0.0) * void_moment_;
+  // Moment at rest: (c + s void) x g R^T k = 0, s = buoyancy_scale(z) the released weight's lost share.
+  const Eigen::Vector3d c = mp.c + (drop_weight_released_ ? buoyancy_scale(z) : 0.0) * void_moment_;
   if (!(c.z() > 0.0)) return false;  // no mass moment below the CB: no stable attitude
   // g R^T k along c: (-sin theta, sin phi cos theta, cos phi cos theta) = c / |c|.
   const Eigen::Vector3d u = c.normalized();

@@ -173,6 +173,9 @@ class Plant {
   struct MassProperties;
   Eigen::Matrix<double, 6, 6> mass_matrix(const State& s) const;
   MassProperties mass_properties(const Eigen::Vector3d& r_p, double m_b) const;
+  // What the displaced mass (at the nominal density, fully submerged) weighs at CB depth z: the
+  // water's density over the nominal times the submerged fraction.
+  double buoyancy_scale(double z) const;
   void body_accelerations(const Motion& s, const Eigen::Matrix3d& R, const Eigen::Vector3d& r_p_ddot,
                           Eigen::Vector3d& v_dot, Eigen::Vector3d& omega_dot) const;
   void solve_mass_matrix(const MassProperties& mp, const Eigen::Vector3d& F, const Eigen::Vector3d& T,

@@ -86,7 +86,7 @@ void read_security(const YamlFields& f, SecurityConfig& c, const std::string& fi
 }
 
 void read_hil(const YamlFields& f, HilConfig& c) {
-  f.only({"seed", "current_ne", "plant_dt_s", "start_depth", "gps_accuracy", "plant"});
+  f.only({"seed", "current_ne", "plant_dt_s", "start_depth", "gps_accuracy", "gps_velocity_accuracy", "plant"});
   std::int64_t seed = static_cast<std::int64_t>(c.seed);
   f.integer("seed", seed, 0, INT64_MAX);
   c.seed = static_cast<std::uint64_t>(seed);
@@ -103,6 +103,7 @@ void read_hil(const YamlFields& f, HilConfig& c) {
   f.number("plant_dt_s", c.plant_dt_s, 0.001, 0.05);
   f.number("start_depth", c.start_depth, 0.0, 1000.0);
   f.number("gps_accuracy", c.gps_accuracy, 0.1, 100.0);
+  f.number("gps_velocity_accuracy", c.gps_velocity_accuracy, 0.001, 10.0);
   std::string plant = c.external_plant ? "external" : "internal";
   f.choice("plant", plant, {"internal", "external"});
   c.external_plant = plant == "external";

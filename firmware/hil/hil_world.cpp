@@ -92,6 +92,7 @@ HilWorld::HilWorld(drivers::Clock& clock, const model::VehicleParams& vehicle, c
       t_us_(clock.now_us()),
       t0_us_(clock.now_us()),
       gps_sigma_(config.hil.gps_accuracy),
+      gps_velocity_sigma_(config.hil.gps_velocity_accuracy),
       rng_(config.hil.seed * 7919 + 3) {
   i2c_.attach(static_cast<std::uint8_t>(config.sensors.imu_address), icm_);
   i2c_.attach(static_cast<std::uint8_t>(config.sensors.pressure_address), ms_);
@@ -157,10 +158,15 @@ HilGpsFix HilWorld::gps(std::int64_t now_us) {
   // The antenna clears the water only with the hull at the surface (CB within ~10 cm).
   if (plant_.state().position.z() > 0.1 || now_us < next_gps_us_) return out;
   next_gps_us_ = now_us + 1000000;
-  std::normal_distribution<double> n(0.0, gps_sigma_);
+  std::normal_distribution<double> n(0.0, gps_sigma_), nv(0.0, gps_velocity_sigma_);
+  const model::State& x = plant_.state();
   out.valid = true;
   out.fix.utime = now_us;
-  out.fix.north_east = plant_.state().position.head<2>() + Eigen::Vector2d(n(rng_), n(rng_));
+  out.fix.north_east = x.position.head<2>() + Eigen::Vector2d(n(rng_), n(rng_));
+  // Over ground, as a receiver gives it (model::State::v is inertial, in the body frame).
+  const Eigen::Vector3d v_ned = x.attitude * x.v;
+  out.fix.velocity_ne = v_ned.head<2>() + Eigen::Vector2d(nv(rng_), nv(rng_));
+  out.fix.velocity_valid = true;
   out.fix.horizontal_accuracy = gps_sigma_;
   out.fix.valid = true;
   return out;

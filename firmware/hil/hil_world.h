@@ -74,6 +74,7 @@ class HilWorld {
   std::int64_t t0_us_;
   std::int64_t next_gps_us_ = 0;
   double gps_sigma_;
+  double gps_velocity_sigma_;
   std::mt19937_64 rng_;
   model::StepStatus status_ = model::StepStatus::kOk;
   HilSensorOffsets offsets_;

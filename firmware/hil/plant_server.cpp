@@ -105,7 +105,8 @@ int PlantServer::run(double duration_s) {
         model::local_to_geodetic(origin_, fix.fix.north_east, g.latitude_deg, g.longitude_deg);
         g.north_east[0] = fix.fix.north_east.x();
         g.north_east[1] = fix.fix.north_east.y();
-        g.velocity_ne[0] = g.velocity_ne[1] = std::numeric_limits<double>::quiet_NaN();  // not simulated
+        g.velocity_ne[0] = fix.fix.velocity_ne.x();
+        g.velocity_ne[1] = fix.fix.velocity_ne.y();
         g.accuracy = fix.fix.horizontal_accuracy;
         g.valid = true;
         lcm_.publish(hil_bridge::kGps, &g);

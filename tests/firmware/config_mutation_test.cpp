@@ -48,7 +48,7 @@ Verdict parse_config(const std::string& path) {
     put(f, "max_command_age_s", c.security.max_command_age_s);
     const auto& h = c.hil;
     for (double v : {static_cast<double>(h.seed), h.current_north, h.current_east, h.plant_dt_s, h.start_depth,
-                     h.gps_accuracy, h.external_plant ? 1.0 : 0.0})
+                     h.gps_accuracy, h.gps_velocity_accuracy, h.external_plant ? 1.0 : 0.0})
       put(f, "hil", v);
     return {true, c.vehicle_file + "|" + c.mission_file + "|" + c.telemetry.lcm_url + "|" + c.log.folder + "|" +
                       c.sensors.i2c_device + "|" + print(f)};
