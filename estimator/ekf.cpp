@@ -518,47 +518,32 @@ void Ekf::process_events(std::int64_t t_fusion) {
     // The oldest buffered sample not newer than the fusion time; ties: IMU, pressure, GPS, attitude, water velocity.
     std::int64_t best = t_fusion + 1;
     int which = -1;
-    if (imu_.size > 0 && imu_.front().m.utime < best) {
-      best = imu_.front().m.utime;
-      which = 0;
-    }
-    if (pressure_.size > 0 && pressure_.front().m.utime < best) {
-      best = pressure_.front().m.utime;
-      which = 1;
-    }
-    if (gps_.size > 0 && gps_.front().m.utime < best) {
-      best = gps_.front().m.utime;
-      which = 2;
-    }
-    if (attitude_.size > 0 && attitude_.front().m.utime < best) {
-      best = attitude_.front().m.utime;
-      which = 3;
-    }
-    if (water_velocity_.size > 0 && water_velocity_.front().m.utime < best) {
-      best = water_velocity_.front().m.utime;
-      which = 4;
-    }
+    int id = 0;
+    auto consider = [&](const auto& q) {
+      if (q.size > 0 && q.front().m.utime < best) {
+        best = q.front().m.utime;
+        which = id;
+      }
+      ++id;
+    };
+    consider(imu_);
+    consider(pressure_);
+    consider(gps_);
+    consider(attitude_);
+    consider(water_velocity_);
     if (which < 0) break;
-    if (which == 0) {
-      const ImuEntry e = imu_.front();
-      imu_.pop();
-      fuse_imu(e);
-    } else if (which == 1) {
-      const PressureEntry e = pressure_.front();
-      pressure_.pop();
-      fuse_pressure(e);
-    } else if (which == 2) {
-      const GpsEntry e = gps_.front();
-      gps_.pop();
-      fuse_gps(e);
-    } else if (which == 3) {
-      const AttitudeEntry e = attitude_.front();
-      attitude_.pop();
-      fuse_attitude(e);
-    } else {
-      const WaterVelocityEntry e = water_velocity_.front();
-      water_velocity_.pop();
-      fuse_water_velocity(e);
+    // Copied out before the pop: the ring reuses the slot.
+    auto take = [](auto& q) {
+      const auto e = q.front();
+      q.pop();
+      return e;
+    };
+    switch (which) {
+      case 0: fuse_imu(take(imu_)); break;
+      case 1: fuse_pressure(take(pressure_)); break;
+      case 2: fuse_gps(take(gps_)); break;
+      case 3: fuse_attitude(take(attitude_)); break;
+      default: fuse_water_velocity(take(water_velocity_)); break;
     }
   }
   // Without IMU samples (stopped) the filter still moves on, in steps of at least max_step.

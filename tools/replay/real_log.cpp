@@ -122,20 +122,37 @@ double declination_from_parameters(const std::string& path, LogFormat f) {
   return kNaN;
 }
 
-RealLog load_slocum(const mi::CsvTable& t, const std::string& path, const LoadOptions& opt) {
+// The columns every format has: time and depth, and the gauge pressure where the format logs it.
+RealLog read_common(const mi::CsvTable& t, const std::string& path, LogFormat format, bool has_pressure) {
   RealLog log;
-  log.format = LogFormat::kSlocum;
+  log.format = format;
   log.time_s = t.at("time_s", path);
   check_time(t, path, log.time_s);
   log.depth_m = column(t, path, "depth_m", -5.0, 1.2e4, "m");
-  log.pressure_pa = column(t, path, "pressure_pa", -1e5, 1.2e8, "Pa (gauge)");
+  if (has_pressure) log.pressure_pa = column(t, path, "pressure_pa", -1e5, 1.2e8, "Pa (gauge)");
+  else log.pressure_pa.assign(log.rows(), kNaN);
+  return log;
+}
+
+// The declination: the option's, else the one of the log's parameter file, else `fallback`.
+double declination(const std::string& path, LogFormat format, const LoadOptions& opt, double fallback) {
+  if (std::isfinite(opt.declination_rad)) return opt.declination_rad;
+  const double d = declination_from_parameters(path, format);
+  return std::isfinite(d) ? d : fallback;
+}
+
+// Roll, pitch and magnetic heading, once log.declination_rad is known.
+void read_attitude(RealLog& log, const mi::CsvTable& t, const std::string& path, const LoadOptions& opt) {
   const auto& roll = column(t, path, "roll_rad", -M_PI, M_PI, "rad");
   const auto& pitch = column(t, path, "pitch_rad", -M_PI / 2, M_PI / 2, "rad");
   const auto& heading = column(t, path, "heading_rad", -2.0 * M_PI, 2.0 * M_PI, "rad");
-  log.declination_rad = std::isfinite(opt.declination_rad) ? opt.declination_rad
-                                                           : declination_from_parameters(path, log.format);
-  if (!std::isfinite(log.declination_rad)) log.declination_rad = 0.0;
   set_attitude(log, roll, pitch, heading, opt);
+}
+
+RealLog load_slocum(const mi::CsvTable& t, const std::string& path, const LoadOptions& opt) {
+  RealLog log = read_common(t, path, LogFormat::kSlocum, true);
+  log.declination_rad = declination(path, log.format, opt, 0.0);
+  read_attitude(log, t, path, opt);
   for (const char* a : {"ballast_cc", "battpos_m", "fin_rad"}) add_actuator(log, t, a);
   const auto& lat = column(t, path, "gps_lat_deg", -90.0, 90.0, "deg");
   const auto& lon = column(t, path, "gps_lon_deg", -180.0, 180.0, "deg");
@@ -161,19 +178,9 @@ RealLog load_slocum(const mi::CsvTable& t, const std::string& path, const LoadOp
 }
 
 RealLog load_seaglider(const mi::CsvTable& t, const std::string& path, const LoadOptions& opt) {
-  RealLog log;
-  log.format = LogFormat::kSeaglider;
-  log.time_s = t.at("time_s", path);
-  check_time(t, path, log.time_s);
-  log.depth_m = column(t, path, "depth_m", -5.0, 1.2e4, "m");
-  log.pressure_pa = column(t, path, "pressure_pa", -1e5, 1.2e8, "Pa (gauge)");
-  const auto& roll = column(t, path, "roll_rad", -M_PI, M_PI, "rad");
-  const auto& pitch = column(t, path, "pitch_rad", -M_PI / 2, M_PI / 2, "rad");
-  const auto& heading = column(t, path, "heading_rad", -2.0 * M_PI, 2.0 * M_PI, "rad");
-  log.declination_rad = std::isfinite(opt.declination_rad) ? opt.declination_rad
-                                                           : declination_from_parameters(path, log.format);
-  if (!std::isfinite(log.declination_rad)) log.declination_rad = -25.0 * kDeg;  // the file's magnetic_variation
-  set_attitude(log, roll, pitch, heading, opt);
+  RealLog log = read_common(t, path, LogFormat::kSeaglider, true);
+  log.declination_rad = declination(path, log.format, opt, -25.0 * kDeg);  // the file's magnetic_variation
+  read_attitude(log, t, path, opt);
   for (const char* a : {"vbd_cc", "pitch_mass_pos_m", "roll_mass_deg"}) add_actuator(log, t, a);
   // The GPS fixes: a file of their own (3 per dive: before the dive, at the dive start, after it).
   std::string gps = opt.gps_file;
@@ -201,15 +208,7 @@ RealLog load_seaglider(const mi::CsvTable& t, const std::string& path, const Loa
 }
 
 RealLog load_seaexplorer(const mi::CsvTable& t, const std::string& path, const LoadOptions& opt) {
-  RealLog log;
-  log.format = LogFormat::kSeaExplorer;
-  log.time_s = t.at("time_s", path);
-  check_time(t, path, log.time_s);
-  log.depth_m = column(t, path, "depth_m", -5.0, 1.2e4, "m");
-  log.pressure_pa.assign(log.rows(), kNaN);
-  const auto& roll = column(t, path, "roll_rad", -M_PI, M_PI, "rad");
-  const auto& pitch = column(t, path, "pitch_rad", -M_PI / 2, M_PI / 2, "rad");
-  const auto& heading = column(t, path, "heading_rad", -2.0 * M_PI, 2.0 * M_PI, "rad");
+  RealLog log = read_common(t, path, LogFormat::kSeaExplorer, false);
   const auto& decl = column(t, path, "declination_deg", -90.0, 90.0, "deg");
   double d = kNaN;
   for (double x : decl)
@@ -218,7 +217,7 @@ RealLog load_seaexplorer(const mi::CsvTable& t, const std::string& path, const L
       break;
     }
   log.declination_rad = std::isfinite(opt.declination_rad) ? opt.declination_rad : (std::isfinite(d) ? d : 0.0);
-  set_attitude(log, roll, pitch, heading, opt);
+  read_attitude(log, t, path, opt);
   for (const char* a : {"ballast_cc", "linmass_pos_mm", "rollmass_pos_deg"}) add_actuator(log, t, a);
   const auto& state = t.at("nav_state", path);
   const auto& lat = column(t, path, "lat_deg", -90.0, 90.0, "deg");
