@@ -72,7 +72,7 @@ struct HilConfig {
   double plant_dt_s = 0.01;    // plant integration step (RK4)
   double start_depth = 0.0;    // m
   double gps_accuracy = 3.0;   // m, 1 sigma of the simulated fixes
-  double gps_velocity_accuracy = 0.05;  // m/s, 1 sigma of their velocity over ground (a u-blox M8's sAcc)
+  double gps_velocity_accuracy = 0.05;  // m/s, 1 sigma of their velocity over ground (the order of a u-blox M8's)
   // The plant runs inside gliderd (internal), or in glider-plant, its own process, with the buses
   // carried over LCM on telemetry.lcm_url (external; real time only).
   bool external_plant = false;

@@ -87,7 +87,7 @@ TEST(EkfStall, InertialModeIsBoundedInTime) {
 
 // A filter driven far outside the model's fits publishes no NaN: the step is undone, counted and
 // unhealthy (EstimatorHealth::numeric_failures), and the supervisor acts on that. The run: ROGUE
-// afloat in its climb trim (68 deg nose up, FlightConfig::start_afloat), whose dive sinks stalled,
+// afloat in its climb trim (level, FlightConfig::start_afloat), whose dive sinks level, stalled,
 // flown with the inertial mode unbounded (session 6's): seed 12's velocity runs away under water
 // (13 m/s at the surfacing) and at the surface the state goes non-finite (v_dot inf - inf). (Session 7 found the same with seed 29 of the dropped
 // start; since the surface damps the floating hull's pitching, that run holds.)

@@ -46,7 +46,7 @@ struct FlightConfig {
   // true: the hull starts floating at rest in its surface (climb) trim, drifting with the water
   // (model::Plant::set_floating_at_rest), as the runtime's HIL starts; false (the CI harness):
   // dropped level at z = 0.05 m at rest in the water, where it settles and creeps. Afloat, ROGUE
-  // floats 68 deg nose up and its first dive sinks stalled (docs/estimator.md, "First surfacing").
+  // floats level and its first dive sinks level, stalled (docs/estimator.md, "First surfacing").
   bool start_afloat = false;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
