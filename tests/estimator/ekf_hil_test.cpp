@@ -78,8 +78,15 @@ void mission_surfacing(const std::string& mission, const model::VehicleParams& p
   // GLIDER_YOS=n flies n yos (e.g. 1 to study the first surfacing alone).
   if (const char* e = std::getenv("GLIDER_PREROLL")) fc.preroll = std::atof(e);
   if (const char* e = std::getenv("GLIDER_YOS")) fc.yos = std::atoi(e);
-  // GLIDER_AFLOAT=1: the hull starts floating at rest in surface trim (FlightConfig::start_afloat).
+  // As the runtime flies (session 10): the hull starts floating at rest, drifting with the water,
+  // as HIL starts it (FlightConfig::start_afloat; dropped, its creep through the water is booked as
+  // current in the GPS wait), and the moving mass follows the autopilot's pitch loop
+  // (FlightConfig::pitch_loop; on fixed trims ROGUE's dive from rest sinks stalled).
+  // GLIDER_AFLOAT=0 and GLIDER_PITCH_LOOP=0 give the harness of sessions 4-9.
+  fc.start_afloat = true;
+  fc.pitch_loop = true;
   if (const char* e = std::getenv("GLIDER_AFLOAT")) fc.start_afloat = std::string(e) == "1";
+  if (const char* e = std::getenv("GLIDER_PITCH_LOOP")) fc.pitch_loop = std::string(e) == "1";
 }
 
 // first_bound: the first surfacing's error bound in % of the distance run (< 0: not asserted).

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "controller/control_laws.h"
+#include "controller/mission.h"
 #include "estimator/estimator.h"
 #include "estimator/nav_state.h"
 #include "model/environment.h"
@@ -48,6 +50,10 @@ struct FlightConfig {
   // dropped level at z = 0.05 m at rest in the water, where it settles and creeps. Afloat, ROGUE
   // floats level and its first dive sinks level, stalled (docs/estimator.md, "First surfacing").
   bool start_afloat = false;
+  // true: in dives and climbs the moving mass follows the runtime's pitch loop
+  // (controller::PitchControl on the true pitch: feed-forward from the steady glide, PI feedback
+  // after 60 s), as the autopilot flies; false: the steady glide's trim, fixed.
+  bool pitch_loop = false;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
   double psi0 = 20.0 * kDeg;         // initial heading
@@ -68,13 +74,17 @@ enum class Phase { kSurface, kDive, kClimb, kDone };
 
 class SawtoothFlight {
  public:
+  SawtoothFlight(const SawtoothFlight&) = delete;  // pitch_ points at params_
+  SawtoothFlight& operator=(const SawtoothFlight&) = delete;
   SawtoothFlight(const model::VehicleParams& p, const FlightConfig& c)
-      : cfg_(c), plant_(p, env(c), settings(c)), walk_rng_(c.walk_seed) {
+      : cfg_(c), plant_(p, env(c), settings(c)), params_(p), pitch_(params_), walk_rng_(c.walk_seed) {
     model::SteadyGlideOptions o;
     o.density = c.density;
     o.gravity = c.gravity;
     dive_ = model::solve_steady_glide_for_buoyancy(p, -c.xi, c.m0, o);
     climb_ = model::solve_steady_glide_for_buoyancy(p, c.xi, c.m0, o);
+    dive_sp_ = setpoint(p, dive_);
+    climb_sp_ = setpoint(p, climb_);
     model::State s = plant_.state();
     s.position = Eigen::Vector3d(0.0, 0.0, 0.05);
     s.attitude = model::quaternion_from_euler(0.0, 0.0, c.psi0);
@@ -111,7 +121,8 @@ class SawtoothFlight {
   }
   model::ActuatorCommands commands() const {
     switch (phase_) {
-      case Phase::kDive: return {dive_.r_p1, dive_.m_b, (yo_ % 2 == 0) ? cfg_.rudder : 0.0};
+      case Phase::kDive: return {cfg_.pitch_loop ? r_p1_cmd_ : dive_.r_p1, dive_.m_b, (yo_ % 2 == 0) ? cfg_.rudder : 0.0};
+      case Phase::kClimb: return {cfg_.pitch_loop ? r_p1_cmd_ : climb_.r_p1, climb_.m_b, 0.0};
       default: return {climb_.r_p1, climb_.m_b, 0.0};
     }
   }
@@ -142,6 +153,12 @@ class SawtoothFlight {
         }
         break;
       case Phase::kDone: return false;
+    }
+    if (cfg_.pitch_loop && (phase_ == Phase::kDive || phase_ == Phase::kClimb)) {
+      const controller::GlideSetpoint& g = phase_ == Phase::kDive ? dive_sp_ : climb_sp_;
+      const double theta = model::euler_from_quaternion(plant_.state().attitude).y();
+      const bool settled = phase_time_ > 60.0;
+      r_p1_cmd_ = pitch_.step(g, settled ? g.theta : theta, theta, cfg_.plant_dt, settled);
     }
     plant_.step(cfg_.plant_dt, commands());
     if (cfg_.carry_current && cfg_.current_walk > 0.0) {
@@ -197,10 +214,34 @@ class SawtoothFlight {
   void set(Phase p) {
     phase_ = p;
     phase_time_ = 0.0;
+    pitch_.reset();
+  }
+  // The autopilot's setpoint for a steady glide (controller/mission.h): its trim and the pitch per
+  // moving-mass position at its buoyancy (central difference, as the mission loader takes it).
+  static controller::GlideSetpoint setpoint(const model::VehicleParams& p, const model::SteadyGlide& g) {
+    controller::GlideSetpoint s;
+    s.xi = g.xi;
+    s.theta = g.theta;
+    s.m0 = g.m0;
+    s.m_b = g.m_b;
+    s.r_p1 = g.r_p1;
+    const double h = 0.005;
+    try {
+      s.pitch_per_r_p1 = (model::solve_glide_from_controls(p, g.m0, g.r_p1 + h).theta -
+                          model::solve_glide_from_controls(p, g.m0, g.r_p1 - h).theta) /
+                         (2.0 * h);
+    } catch (const model::SteadyGlideError&) {
+      s.pitch_per_r_p1 = 0.0;  // PitchControl's default gain
+    }
+    return s;
   }
   FlightConfig cfg_;
   model::Plant plant_;
+  model::VehicleParams params_;
+  controller::PitchControl pitch_;
   model::SteadyGlide dive_, climb_;
+  controller::GlideSetpoint dive_sp_, climb_sp_;
+  double r_p1_cmd_ = 0.0;
   Phase phase_ = Phase::kSurface;
   double phase_time_ = 0.0;
   int yo_ = 0;
