@@ -121,19 +121,6 @@ class Section {
   std::set<std::string> used_;
 };
 
-// Pitch per moving-mass position of the steady glide at m0 (central difference on the inverse
-// problem); 0 when the neighbouring glides do not exist.
-double pitch_per_r_p1(const model::VehicleParams& p, double m0, double r_p1) {
-  const double h = 0.005;
-  try {
-    const model::SteadyGlide a = model::solve_glide_from_controls(p, m0, r_p1 + h);
-    const model::SteadyGlide b = model::solve_glide_from_controls(p, m0, r_p1 - h);
-    return (a.theta - b.theta) / (2.0 * h);
-  } catch (const model::SteadyGlideError&) {
-    return 0.0;
-  }
-}
-
 // Turn rate per rudder angle of the steady spiral at these controls (0 if the rudder has no effect
 // or the spiral does not solve).
 double turn_rate_per_rudder(const model::VehicleParams& p, double r_p1, double m_b, double depth) {
@@ -269,6 +256,17 @@ Leg parse_leg(Section& s, const Mission& m, const model::VehicleParams& p) {
 }
 
 }  // namespace
+
+double pitch_per_r_p1(const model::VehicleParams& p, double m0, double r_p1) {
+  const double h = 0.005;
+  try {
+    const model::SteadyGlide a = model::solve_glide_from_controls(p, m0, r_p1 + h);
+    const model::SteadyGlide b = model::solve_glide_from_controls(p, m0, r_p1 - h);
+    return (a.theta - b.theta) / (2.0 * h);
+  } catch (const model::SteadyGlideError&) {
+    return 0.0;
+  }
+}
 
 double vehicle_depth_rating(const model::VehicleParams& vehicle) { return vehicle.depth_rating; }
 

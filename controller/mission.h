@@ -112,6 +112,10 @@ struct Mission {
   AbortLimits abort;
 };
 
+// d theta / d r_p1 of the steady glide at net buoyancy m0 about r_p1 (rad/m; central difference
+// on the inverse problem, model/steady_glide.h); 0 when the neighbouring glides do not exist.
+double pitch_per_r_p1(const model::VehicleParams& p, double m0, double r_p1);
+
 // The vehicle's depth rating: the vehicle file's hull.depth_rating (the UPPGlider's 100 m
 // operating depth, Table 1).
 double vehicle_depth_rating(const model::VehicleParams& vehicle);

@@ -216,23 +216,14 @@ class SawtoothFlight {
     phase_time_ = 0.0;
     pitch_.reset();
   }
-  // The autopilot's setpoint for a steady glide (controller/mission.h): its trim and the pitch per
-  // moving-mass position at its buoyancy (central difference, as the mission loader takes it).
+  // The autopilot's setpoint for a steady glide (controller/mission.h): the trim and the pitch loop's
+  // gain, as the mission loader takes them.
   static controller::GlideSetpoint setpoint(const model::VehicleParams& p, const model::SteadyGlide& g) {
     controller::GlideSetpoint s;
-    s.xi = g.xi;
     s.theta = g.theta;
-    s.m0 = g.m0;
     s.m_b = g.m_b;
     s.r_p1 = g.r_p1;
-    const double h = 0.005;
-    try {
-      s.pitch_per_r_p1 = (model::solve_glide_from_controls(p, g.m0, g.r_p1 + h).theta -
-                          model::solve_glide_from_controls(p, g.m0, g.r_p1 - h).theta) /
-                         (2.0 * h);
-    } catch (const model::SteadyGlideError&) {
-      s.pitch_per_r_p1 = 0.0;  // PitchControl's default gain
-    }
+    s.pitch_per_r_p1 = controller::pitch_per_r_p1(p, g.m0, g.r_p1);
     return s;
   }
   FlightConfig cfg_;
