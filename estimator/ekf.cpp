@@ -53,11 +53,7 @@ void Ekf::reset() {
   accel_held_.setZero();
   accel_held_valid_ = false;
   J_valid_ = false;
-  imu_.clear();
-  pressure_.clear();
-  gps_.clear();
-  attitude_.clear();
-  water_velocity_.clear();
+  clear_buffers();
   monitors_ = {};
   act_ = {};
   act_held_ = {};
@@ -243,11 +239,7 @@ void Ekf::try_initialise() {
   act_held_ = act_;
   last_motion_utime_ = t_;
   J_valid_ = false;
-  imu_.clear();
-  pressure_.clear();
-  gps_.clear();
-  attitude_.clear();
-  water_velocity_.clear();
+  clear_buffers();
   initialised_ = true;
   clamp_covariance();
 }
@@ -511,6 +503,14 @@ void Ekf::fuse_rest() {
     P_ += si * (kg * kg.transpose()) - kg * mv.transpose() - mv * kg.transpose();
   }
   clamp_covariance();
+}
+
+void Ekf::clear_buffers() {
+  imu_.clear();
+  pressure_.clear();
+  gps_.clear();
+  attitude_.clear();
+  water_velocity_.clear();
 }
 
 void Ekf::process_events(std::int64_t t_fusion) {

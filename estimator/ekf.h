@@ -111,6 +111,7 @@ class Ekf {
   void check_frozen(Monitor& m, const Eigen::Vector3d& v);
   void try_initialise();
   void process_events(std::int64_t t_fusion);
+  void clear_buffers();  // the delayed-fusion buffers, all five
   void propagate_to(std::int64_t t_us);
   void fuse_imu(const ImuEntry& e);
   void fuse_pressure(const PressureEntry& e);
