@@ -7,7 +7,6 @@ namespace glider::controller {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr double kSettleTime = 60.0;  // s after a turn before the trims learn
 // Fixes further apart than this do not count as GPS time between them (the fix was lost).
 constexpr std::int64_t kMaxFixGapUs = 5000000;
 
@@ -263,7 +262,7 @@ bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
       planner_.learn(!descending, predicted_overshoot_, std::abs(extreme_depth_ - switch_depth_));
     }
   }
-  const bool settled = !turning_ && seconds(in.utime - phase_start_utime_) > kSettleTime;
+  const bool settled = !turning_ && seconds(in.utime - phase_start_utime_) > kGlideSettleTime;
   const double speed = nav.velocity_body.norm();
   if (settled && glide_known && std::isfinite(speed)) {
     speed_sum_ += speed;
@@ -323,7 +322,7 @@ bool Autopilot::fly(const ControllerInput& in, double dt, ControllerOutput& out)
   const double theta_d = gs.theta + glide_trim_[dive ? 0 : 1];
   // Feed-forward alone (plus the integral learnt) until the glide has settled after a turn: the
   // pitch is still swinging onto the new glide and feedback would only move the mass twice.
-  const bool settled_now = !turning_ && seconds(in.utime - phase_start_utime_) > kSettleTime;
+  const bool settled_now = !turning_ && seconds(in.utime - phase_start_utime_) > kGlideSettleTime;
   out.setpoints.r_p1 = settled_now ? pc.step(gs, theta_d, theta, dt, true) : pc.step(gs, theta, theta, dt, false);
   out.setpoints.m_b = m_b_cmd_;
 

@@ -8,6 +8,10 @@ namespace glider::controller {
 
 double wrap_pi(double a);  // to (-pi, pi]
 
+// s after a turn (an inflection, a new leg) before the pitch feedback and the trims learn: until
+// then the pitch is still swinging onto the new glide.
+constexpr double kGlideSettleTime = 60.0;
+
 // Pitch by the moving mass: r_p1 = r_p1_ff + (k_p e + integral k_i e dt) / (d theta / d r_p1),
 // e = theta_d - theta, with a deadband on e and a command step below which the command is held
 // (no chatter; the drive's own deadband is 0.5 mm).

@@ -52,7 +52,7 @@ struct FlightConfig {
   bool start_afloat = false;
   // true: in dives and climbs the moving mass follows the runtime's pitch loop
   // (controller::PitchControl on the true pitch: feed-forward from the steady glide, PI feedback
-  // after 60 s), as the autopilot flies; false: the steady glide's trim, fixed.
+  // after controller::kGlideSettleTime), as the autopilot flies; false: the steady glide's trim, fixed.
   bool pitch_loop = false;
   int yos = 2;
   Eigen::Vector3d current{0.0, 0.1, 0.0};  // m/s NED
@@ -157,7 +157,7 @@ class SawtoothFlight {
     if (cfg_.pitch_loop && (phase_ == Phase::kDive || phase_ == Phase::kClimb)) {
       const controller::GlideSetpoint& g = phase_ == Phase::kDive ? dive_sp_ : climb_sp_;
       const double theta = model::euler_from_quaternion(plant_.state().attitude).y();
-      const bool settled = phase_time_ > 60.0;
+      const bool settled = phase_time_ > controller::kGlideSettleTime;
       r_p1_cmd_ = pitch_.step(g, settled ? g.theta : theta, theta, cfg_.plant_dt, settled);
     }
     plant_.step(cfg_.plant_dt, commands());
