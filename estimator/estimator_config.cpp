@@ -34,6 +34,7 @@ void EstimatorConfig::validate() const {
   require(process_model == ProcessModelKind::kGliderModel || process_model == ProcessModelKind::kKinematic,
           "process_model", "must be glider_model or kinematic");
   positive(steady_velocity_process_noise, "steady_velocity_process_noise");
+  positive(sway_velocity_process_noise, "sway_velocity_process_noise");
   non_negative(maneuver_hold, "maneuver_hold");
   positive(still_moving_mass_rate, "still_moving_mass_rate");
   positive(still_ballast_rate, "still_ballast_rate");
@@ -200,6 +201,7 @@ EstimatorConfig parse_estimator_config(const YAML::Node& node, const std::string
       {"accel_bias_random_walk", {&c.accel_bias_random_walk, 0.0, 1.0}},
       {"velocity_process_noise", {&c.velocity_process_noise, 1e-7, 10.0}},
       {"steady_velocity_process_noise", {&c.steady_velocity_process_noise, 1e-7, 10.0}},
+      {"sway_velocity_process_noise", {&c.sway_velocity_process_noise, 1e-7, 10.0}},
       {"maneuver_hold", {&c.maneuver_hold, 0.0, 3600.0}},
       {"still_moving_mass_rate", {&c.still_moving_mass_rate, 1e-7, 1.0}},
       {"still_ballast_rate", {&c.still_ballast_rate, 1e-7, 1.0}},

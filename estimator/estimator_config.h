@@ -42,6 +42,9 @@ struct EstimatorConfig {
   // While the actuators hold still (and for maneuver_hold after they last moved) the model misses
   // less: no moving-mass acceleration (the filter takes it as zero), no pump transient.
   double steady_velocity_process_noise = 5.0e-4;  // m/s^2/sqrt(Hz)
+  // Sway, in both: the moving mass slides along x and the pump works in the x-z plane, so what
+  // the model misses of them is surge and heave; only the rudder and the roll couple into sway.
+  double sway_velocity_process_noise = 5.0e-4;    // m/s^2/sqrt(Hz)
   double maneuver_hold = 30.0;                     // s
   // Still: the moving mass slower than this and the ballast pumped slower than that between two
   // actuator readings (a reading noisier than these stays "moving", the safe side).

@@ -101,6 +101,10 @@ void run_vehicle(const std::string& vehicle, const std::string& mission, FlightC
     fc.carry_current = true;
     fc.current_walk = filter_config().current_random_walk;
   }
+  // GLIDER_BUOYANCY_WALK=1: the net buoyancy's offset walks as the filter's buoyancy_random_walk
+  // says (the same kind of knob: the simulated offset is otherwise 0).
+  if (std::getenv("GLIDER_BUOYANCY_WALK") != nullptr && std::string(std::getenv("GLIDER_BUOYANCY_WALK")) == "1")
+    fc.buoyancy_walk = filter_config().buoyancy_random_walk;
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path(vehicle));
   mission_surfacing(mission, p, fc);
   Summary s;

@@ -74,24 +74,9 @@ class EmulatedSensors {
       in.pressure.pressure = p.pressure_pa;
       in.pressure.temperature = p.temperature_degc;
     }
-    const model::State& st = f.plant().state();
-    if (f.antenna_out() && tick_ % 50 == 0) {
-      GpsMeasurement g;
-      g.utime = in.utime;
-      g.north_east = f.position().head<2>() + n_.gps_sigma * Eigen::Vector2d(gauss(), gauss());
-      g.velocity_ne = f.ground_velocity_ne() + n_.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
-      g.velocity_valid = true;
-      g.horizontal_accuracy = n_.gps_sigma;
-      gps_pending_.push_back(g);
-    }
-    if (!gps_pending_.empty() && gps_pending_.front().utime + n_.gps_latency_us <= in.utime) {
-      in.gps_new = true;
-      in.gps = gps_pending_.front();
-      gps_pending_.pop_front();
-      f.gps_fix(f.time());
-    }
+    gps_.tick(f, n_, tick_ % 50 == 0, in.utime, [this] { return gauss(); }, in);
     in.floating_at_rest = f.first_dive_wait();
-    in.actuators = {in.utime, st.r_p.x(), st.m_b, st.delta_r, true};
+    in.actuators = harness_actuators(f, in.utime);
     ++tick_;
     return true;
   }
@@ -179,7 +164,7 @@ class EmulatedSensors {
   std::int64_t next_imu_us_ = 0;
   std::int64_t last_imu_ = -1, last_p_ = -1;
   TruthHistory truth_;
-  std::deque<GpsMeasurement> gps_pending_;
+  HarnessGps gps_;
   long tick_ = 0;
 };
 

@@ -67,6 +67,10 @@ struct FlightConfig {
   // With carry_current: the carried water's horizontal current also walks, as the filter's
   // current_random_walk models it (m/s/sqrt(s); 0: constant), seeded by walk_seed.
   double current_walk = 0.0;
+  // The net buoyancy's offset from what the pump reports walks (kg/sqrt(s); 0: none), as the
+  // filter's buoyancy_random_walk models the sea's density, trim and compressibility drift; the
+  // sensors report the pump's m_b less the offset (buoyancy_offset()). Seeded by walk_seed.
+  double buoyancy_walk = 0.0;
   std::uint64_t walk_seed = 0;
 };
 
@@ -121,9 +125,10 @@ class SawtoothFlight {
   }
   model::ActuatorCommands commands() const {
     switch (phase_) {
-      case Phase::kDive: return {cfg_.pitch_loop ? r_p1_cmd_ : dive_.r_p1, dive_.m_b, (yo_ % 2 == 0) ? cfg_.rudder : 0.0};
-      case Phase::kClimb: return {cfg_.pitch_loop ? r_p1_cmd_ : climb_.r_p1, climb_.m_b, 0.0};
-      default: return {climb_.r_p1, climb_.m_b, 0.0};
+      case Phase::kDive:
+        return {cfg_.pitch_loop ? r_p1_cmd_ : dive_.r_p1, dive_.m_b + mb_walk_, (yo_ % 2 == 0) ? cfg_.rudder : 0.0};
+      case Phase::kClimb: return {cfg_.pitch_loop ? r_p1_cmd_ : climb_.r_p1, climb_.m_b + mb_walk_, 0.0};
+      default: return {climb_.r_p1, climb_.m_b + mb_walk_, 0.0};
     }
   }
   // One plant step; returns false when the mission is over.
@@ -166,6 +171,7 @@ class SawtoothFlight {
       const double sq = cfg_.current_walk * std::sqrt(cfg_.plant_dt);
       walk_ += sq * Eigen::Vector2d(walk_normal_(walk_rng_), walk_normal_(walk_rng_));
     }
+    if (cfg_.buoyancy_walk > 0.0) mb_walk_ += cfg_.buoyancy_walk * std::sqrt(cfg_.plant_dt) * walk_normal_(walk_rng_);
     return true;
   }
   // A GPS fix reached the vehicle at time t (s): counted as the autopilot counts them
@@ -189,6 +195,9 @@ class SawtoothFlight {
     return (s.attitude * s.v).head<2>() + (cfg_.carry_current ? current_ne() : Eigen::Vector2d::Zero());
   }
   Eigen::Vector2d current_ne() const { return Eigen::Vector2d(cfg_.current.head<2>()) + walk_; }
+  // The pump's m_b less this is what its sensor reports (FlightConfig::buoyancy_walk): the truth of
+  // the filter's buoyancy offset (its plant flies u.m_b + mb).
+  double buoyancy_offset() const { return mb_walk_; }
   // The GPS antenna is out of the water.
   bool antenna_out() const { return plant_.state().position.z() < 0.25; }
   Phase phase() const { return phase_; }
@@ -207,6 +216,7 @@ class SawtoothFlight {
     x.q = s.attitude;
     x.v = cfg_.carry_current ? s.v : Eigen::Vector3d(s.v - s.attitude.toRotationMatrix().transpose() * cfg_.current);
     x.c = current_ne();
+    x.mb = mb_walk_;
     return x;
   }
 
@@ -241,6 +251,7 @@ class SawtoothFlight {
   std::mt19937_64 walk_rng_;
   std::normal_distribution<double> walk_normal_;
   Eigen::Vector2d walk_ = Eigen::Vector2d::Zero(), carried_ = Eigen::Vector2d::Zero();
+  double mb_walk_ = 0.0;  // kg (FlightConfig::buoyancy_walk)
   Eigen::Vector2d dive_start_ = Eigen::Vector2d::Zero();
 };
 
@@ -288,6 +299,41 @@ struct SensorNoise {
   std::int64_t gps_latency_us = 100000;
 };
 
+// The GPS of both sensor sources: while the antenna is out, a fix when fix_due (once a second) from
+// the truth plus noise, delivered gps_latency_us late (the filter fuses it at its own time).
+class HarnessGps {
+ public:
+  template <class Gauss>
+  void tick(SawtoothFlight& f, const SensorNoise& n, bool fix_due, std::int64_t t_sample, Gauss&& gauss,
+            EstimatorInput& in) {
+    if (f.antenna_out() && fix_due) {
+      GpsMeasurement g;
+      g.utime = t_sample;
+      g.north_east = f.position().head<2>() + n.gps_sigma * Eigen::Vector2d(gauss(), gauss());
+      g.velocity_ne = f.ground_velocity_ne() + n.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
+      g.velocity_valid = true;
+      g.horizontal_accuracy = n.gps_sigma;
+      pending_.push_back(g);
+    }
+    if (!pending_.empty() && pending_.front().utime + n.gps_latency_us <= in.utime) {
+      in.gps_new = true;
+      in.gps = pending_.front();
+      pending_.pop_front();
+      f.gps_fix(f.time());
+    }
+  }
+
+ private:
+  std::deque<GpsMeasurement> pending_;
+};
+
+// The actuator feedback as the drivers report it: the pump's m_b less the truth's buoyancy offset
+// (FlightConfig::buoyancy_walk).
+inline ActuatorMeasurement harness_actuators(const SawtoothFlight& f, std::int64_t utime) {
+  const model::State& s = f.plant().state();
+  return {utime, s.r_p.x(), s.m_b - f.buoyancy_offset(), s.delta_r, true};
+}
+
 // Message-level sensors on the truth, one EstimatorInput per 50 Hz tick (two plant steps).
 class ScriptedSensors {
  public:
@@ -306,7 +352,6 @@ class ScriptedSensors {
     record(f);
     // Samples at the middle of the tick (10 ms before the tick time).
     const model::SensorTruth t = f.plant().truth();
-    const model::State& s = f.plant().state();
     const std::int64_t t_sample = to_us(f.time());
     if (!f.step()) return false;
     record(f);
@@ -324,27 +369,9 @@ class ScriptedSensors {
       in.pressure.pressure = t.pressure + n_.pressure_sigma * gauss();
       in.pressure.temperature = t.temperature;
     }
-    if (f.antenna_out() && tick_ % 50 == 0) {
-      GpsMeasurement g;
-      g.utime = t_sample;
-      g.north_east = f.position().head<2>() + n_.gps_sigma * Eigen::Vector2d(gauss(), gauss());
-      g.velocity_ne = f.ground_velocity_ne() + n_.gps_velocity_sigma * Eigen::Vector2d(gauss(), gauss());
-      g.velocity_valid = true;
-      g.horizontal_accuracy = n_.gps_sigma;
-      gps_pending_.push_back(g);
-    }
-    if (!gps_pending_.empty() && gps_pending_.front().utime + n_.gps_latency_us <= in.utime) {
-      in.gps_new = true;
-      in.gps = gps_pending_.front();
-      gps_pending_.pop_front();
-      f.gps_fix(f.time());
-    }
+    gps_.tick(f, n_, tick_ % 50 == 0, t_sample, [this] { return gauss(); }, in);
     in.floating_at_rest = f.first_dive_wait();
-    in.actuators.utime = in.utime;
-    in.actuators.r_p1 = s.r_p.x();
-    in.actuators.m_b = s.m_b;
-    in.actuators.delta_r = s.delta_r;
-    in.actuators.valid = true;
+    in.actuators = harness_actuators(f, in.utime);
     ++tick_;
     return true;
   }
@@ -364,7 +391,7 @@ class ScriptedSensors {
     x.ba = accel_bias_;
     truth_.record(to_us(f.time()), x);
   }
-  std::deque<GpsMeasurement> gps_pending_;
+  HarnessGps gps_;
   TruthHistory truth_;
   long tick_ = 0;
 };
