@@ -89,22 +89,26 @@ void mission_surfacing(const std::string& mission, const model::VehicleParams& p
   if (const char* e = std::getenv("GLIDER_PITCH_LOOP")) fc.pitch_loop = std::string(e) == "1";
 }
 
+// What a run asserts: the accuracy figures (and, long, the NEES test), or the NEES test alone.
+enum class Checks { kAccuracy, kNeesOnly };
+
 // first_bound: the first surfacing's error bound in % of the distance run (< 0: not asserted).
 void run_vehicle(const std::string& vehicle, const std::string& mission, FlightConfig fc, int seeds, bool print_each,
-                 bool expect_no_faults, double first_bound) {
-  fc.carry_current = carry_current();
+                 bool expect_no_faults, double first_bound, const EstimatorConfig& ecfg = filter_config(),
+                 Checks checks = Checks::kAccuracy) {
+  fc.carry_current = fc.carry_current || carry_current();
   // GLIDER_CURRENT_WALK=1: the water carried (as GLIDER_CARRY_CURRENT) and its current walking as
   // the filter's current_random_walk says (a NEES study knob: the simulated current is otherwise
   // constant, which the filter's walk, meant for tidal currents, never sees).
   const bool walk = std::getenv("GLIDER_CURRENT_WALK") != nullptr && std::string(std::getenv("GLIDER_CURRENT_WALK")) == "1";
   if (walk) {
     fc.carry_current = true;
-    fc.current_walk = filter_config().current_random_walk;
+    fc.current_walk = ecfg.current_random_walk;
   }
   // GLIDER_BUOYANCY_WALK=1: the net buoyancy's offset walks as the filter's buoyancy_random_walk
   // says (the same kind of knob: the simulated offset is otherwise 0).
   if (std::getenv("GLIDER_BUOYANCY_WALK") != nullptr && std::string(std::getenv("GLIDER_BUOYANCY_WALK")) == "1")
-    fc.buoyancy_walk = filter_config().buoyancy_random_walk;
+    fc.buoyancy_walk = ecfg.buoyancy_random_walk;
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path(vehicle));
   mission_surfacing(mission, p, fc);
   Summary s;
@@ -114,14 +118,14 @@ void run_vehicle(const std::string& vehicle, const std::string& mission, FlightC
     fc.walk_seed = static_cast<std::uint64_t>(seed) + 7000;
     SawtoothFlight f(p, fc);
     EmulatedSensors sensors(static_cast<std::uint64_t>(seed));
-    Ekf ekf(p, filter_config());
+    Ekf ekf(p, ecfg);
     const RunMetrics m = run_sawtooth(ekf, f, sensors);
     if (print_each) print_metrics((vehicle + " seed " + std::to_string(seed)).c_str(), m);
     accumulate(s, m);
     EXPECT_GE(m.surfacings.size(), static_cast<std::size_t>(fc.yos));
     // (ROGUE: known false alarm of the accelerometer while it sinks stalled at the dive start,
     // where the model's accelerations are outside its fits; docs/estimator.md.)
-    if (expect_no_faults) {
+    if (expect_no_faults && checks == Checks::kAccuracy) {
       EXPECT_EQ(m.fault_bits_seen, 0u) << "a healthy sensor was declared faulty (seed " << seed << ")";
     }
   }
@@ -153,15 +157,17 @@ void run_vehicle(const std::string& vehicle, const std::string& mission, FlightC
               s.nees_state(9) / s.nees_n, s.nees_state(10) / s.nees_n, s.nees_state(11) / s.nees_n,
               s.nees_state(12) / s.nees_n, s.nees_state(13) / s.nees_n, s.nees_state(14) / s.nees_n,
               s.nees_state(15) / s.nees_n, s.nees_state(16) / s.nees_n, s.nees_state(17) / s.nees_n);
-  EXPECT_LT(s.att_max, 0.5 * kDeg);
-  EXPECT_LT(s.dep_max, 0.02);
-  EXPECT_LT(s.cur_max, 0.02);
-  EXPECT_LT(s.worst_pct, 3.0);
-  EXPECT_GT(s.dr_ratio_min, 2.0);
-  if (first_bound > 0.0 && fc.first_dive_gps_time > 0.0) {
-    EXPECT_LT(s.first_pct_max, first_bound);
+  if (checks == Checks::kAccuracy) {
+    EXPECT_LT(s.att_max, 0.5 * kDeg);
+    EXPECT_LT(s.dep_max, 0.02);
+    EXPECT_LT(s.cur_max, 0.02);
+    EXPECT_LT(s.worst_pct, 3.0);
+    EXPECT_GT(s.dr_ratio_min, 2.0);
+    if (first_bound > 0.0 && fc.first_dive_gps_time > 0.0) {
+      EXPECT_LT(s.first_pct_max, first_bound);
+    }
   }
-  if (long_run()) {
+  if (long_run() || checks == Checks::kNeesOnly) {
     EXPECT_GT(nees_mean, lo) << "pessimistic";
     EXPECT_LT(nees_mean, hi) << "optimistic";
   }
@@ -187,6 +193,33 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
   // (ROGUE's first surfacing misses 2 % in some seeds even after the wait: docs/estimator.md.)
   run_vehicle("rogue", "rogue_survey", fc, long_run() ? long_seeds() : short_seeds(), true, false, -1.0);
 }
+
+// The chi-square test proper: it holds for a truth drawn from the filter's own stochastic model
+// (Bar-Shalom et al. 2001, sec. 5.4). The defaults are pessimistic in the simulation by design (their
+// current walk, velocity noise and doubled gyro noise are for the sea, which the simulated plant and
+// its constant current are not), so this flies the filter with the simulation's noise model,
+// tests/estimator/sim_noise_model.yaml, over a truth whose current and buoyancy offset walk as the
+// filter's walks say (the sensor biases walk in every run). A check of the filter itself: its
+// propagation, Jacobians, delayed fusion and updates. GLIDER_LONG=1 only: 50 seeds x 10 yos of
+// each vehicle (docs/estimator.md, "NEES with the simulation's noise model").
+void nees_with_the_simulations_noise_model(const std::string& vehicle, const std::string& mission) {
+  if (!long_run()) GTEST_SKIP() << "GLIDER_LONG=1 (minutes)";
+  const std::string file = std::string(GLIDER_SOURCE_DIR) + "/tests/estimator/sim_noise_model.yaml";
+  const EstimatorConfig ecfg = parse_estimator_config(YAML::LoadFile(file), file);
+  FlightConfig fc;
+  fc.yos = 10;
+  fc.bottom = 100.0;
+  fc.carry_current = true;
+  fc.current_walk = ecfg.current_random_walk;
+  fc.buoyancy_walk = ecfg.buoyancy_random_walk;
+  run_vehicle(vehicle, mission, fc, long_seeds(), false, false, -1.0, ecfg, Checks::kNeesOnly);
+}
+
+TEST(EkfHil, UppgliderNeesWithTheSimulationsNoiseModel) {
+  nees_with_the_simulations_noise_model("uppglider", "survey_100m");
+}
+
+TEST(EkfHil, RogueNeesWithTheSimulationsNoiseModel) { nees_with_the_simulations_noise_model("rogue", "rogue_survey"); }
 
 }  // namespace
 }  // namespace glider::estimator::testing
