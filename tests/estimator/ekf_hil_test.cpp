@@ -200,19 +200,21 @@ TEST(EkfHil, RogueThroughTheSameConfigPath) {
 // its constant current are not), so this flies the filter with the simulation's noise model,
 // tests/estimator/sim_noise_model.yaml, over a truth whose current and buoyancy offset walk as the
 // filter's walks say (the sensor biases walk in every run). A check of the filter itself: its
-// propagation, Jacobians, delayed fusion and updates. GLIDER_LONG=1 only: 50 seeds x 10 yos of
-// each vehicle (docs/estimator.md, "NEES with the simulation's noise model").
+// propagation, Jacobians, delayed fusion and updates. In CI 5 seeds x 2 yos to 30 m;
+// GLIDER_LONG=1: 50 seeds x 10 yos to 100 m (docs/estimator.md, "NEES with the simulation's noise
+// model").
 void nees_with_the_simulations_noise_model(const std::string& vehicle, const std::string& mission) {
-  if (!long_run()) GTEST_SKIP() << "GLIDER_LONG=1 (minutes)";
   const std::string file = std::string(GLIDER_SOURCE_DIR) + "/tests/estimator/sim_noise_model.yaml";
   const EstimatorConfig ecfg = parse_estimator_config(YAML::LoadFile(file), file);
   FlightConfig fc;
-  fc.yos = 10;
-  fc.bottom = 100.0;
+  if (long_run()) {
+    fc.yos = 10;
+    fc.bottom = 100.0;
+  }
   fc.carry_current = true;
   fc.current_walk = ecfg.current_random_walk;
   fc.buoyancy_walk = ecfg.buoyancy_random_walk;
-  run_vehicle(vehicle, mission, fc, long_seeds(), false, false, -1.0, ecfg, Checks::kNeesOnly);
+  run_vehicle(vehicle, mission, fc, long_run() ? long_seeds() : 5, false, false, -1.0, ecfg, Checks::kNeesOnly);
 }
 
 TEST(EkfHil, UppgliderNeesWithTheSimulationsNoiseModel) {
