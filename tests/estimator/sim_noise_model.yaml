@@ -18,8 +18,9 @@ depth_noise: 0.003
 heading_noise: 0.045
 # Under water the filter's model is the simulated plant: it leaves out the moving mass's
 # acceleration and nothing else. Found by lowering the defaults (5e-4) until the velocity states
-# were consistent in 3 seeds of each vehicle (session 11). Sway needed more: with 1e-5 the
+# were consistent in 3 seeds of each vehicle (1e-5), then doubled when ROGUE's 50 seeds came out
+# optimistic with 1e-5 (NEES 22.0, heave e^2/P 1.40; session 11). Sway needed more: with 1e-5 the
 # UPPGlider's sway (it turns on the rudder) was optimistic, e^2/P 1.55; why is not known.
-velocity_process_noise: 1.0e-5
-steady_velocity_process_noise: 1.0e-5
+velocity_process_noise: 2.0e-5
+steady_velocity_process_noise: 2.0e-5
 sway_velocity_process_noise: 1.0e-4
