@@ -42,8 +42,8 @@ struct EstimatorConfig {
   // While the actuators hold still (and for maneuver_hold after they last moved) the model misses
   // less: no moving-mass acceleration (the filter takes it as zero), no pump transient.
   double steady_velocity_process_noise = 5.0e-4;  // m/s^2/sqrt(Hz)
-  // Sway, in both: the moving mass slides along x and the pump works in the x-z plane, so what
-  // the model misses of them is surge and heave; only the rudder and the roll couple into sway.
+  // Sway's, in both (the two above are surge's and heave's): an exact model needs more in sway
+  // than in surge and heave (tests/estimator/sim_noise_model.yaml; docs/estimator.md).
   double sway_velocity_process_noise = 5.0e-4;    // m/s^2/sqrt(Hz)
   double maneuver_hold = 30.0;                     // s
   // Still: the moving mass slower than this and the ballast pumped slower than that between two
