@@ -16,7 +16,12 @@
 namespace glider::estimator::testing {
 namespace {
 
-bool long_run() { return std::getenv("GLIDER_LONG") != nullptr && std::string(std::getenv("GLIDER_LONG")) == "1"; }
+// A study knob set to 1 in the environment.
+bool env_flag(const char* name) {
+  const char* e = std::getenv(name);
+  return e != nullptr && std::string(e) == "1";
+}
+bool long_run() { return env_flag("GLIDER_LONG"); }
 // GLIDER_LONG_SEEDS overrides the 50 seeds of the long run.
 // GLIDER_SEEDS: seeds of the short run (1 in CI).
 int short_seeds() { return std::getenv("GLIDER_SEEDS") ? std::atoi(std::getenv("GLIDER_SEEDS")) : 1; }
@@ -63,7 +68,7 @@ void accumulate(Summary& s, const RunMetrics& m) {
 
 // GLIDER_CARRY_CURRENT=1: the plant in still water, the water carried by the harness
 // (FlightConfig::carry_current; docs/estimator.md "Known limits").
-bool carry_current() { return std::getenv("GLIDER_CARRY_CURRENT") != nullptr && std::string(std::getenv("GLIDER_CARRY_CURRENT")) == "1"; }
+bool carry_current() { return env_flag("GLIDER_CARRY_CURRENT"); }
 
 // The surfacing settings of the vehicle's shipped mission (tools/missions/), as the runtime flies
 // them: the GPS wait before the first dive. GLIDER_FIRST_DIVE_GPS_TIME=s overrides it (0: the old
@@ -100,14 +105,13 @@ void run_vehicle(const std::string& vehicle, const std::string& mission, FlightC
   // GLIDER_CURRENT_WALK=1: the water carried (as GLIDER_CARRY_CURRENT) and its current walking as
   // the filter's current_random_walk says (a NEES study knob: the simulated current is otherwise
   // constant, which the filter's walk, meant for tidal currents, never sees).
-  const bool walk = std::getenv("GLIDER_CURRENT_WALK") != nullptr && std::string(std::getenv("GLIDER_CURRENT_WALK")) == "1";
-  if (walk) {
+  if (env_flag("GLIDER_CURRENT_WALK")) {
     fc.carry_current = true;
     fc.current_walk = ecfg.current_random_walk;
   }
   // GLIDER_BUOYANCY_WALK=1: the net buoyancy's offset walks as the filter's buoyancy_random_walk
   // says (the same kind of knob: the simulated offset is otherwise 0).
-  if (std::getenv("GLIDER_BUOYANCY_WALK") != nullptr && std::string(std::getenv("GLIDER_BUOYANCY_WALK")) == "1")
+  if (env_flag("GLIDER_BUOYANCY_WALK"))
     fc.buoyancy_walk = ecfg.buoyancy_random_walk;
   const model::VehicleParams p = model::load_vehicle_file(vehicle_path(vehicle));
   mission_surfacing(mission, p, fc);
